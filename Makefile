@@ -1,0 +1,46 @@
+# primer: the two set-up commands of a fresh machine.
+#   make demo   install missing Debian packages, build Release into build/, run `build/primer demo`
+#   make test   the same, then the whole test suite (ctest), then once more under ASan + UBSan
+.PHONY: demo test deps build test-sanitize bench
+
+PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
+            libcli11-dev libgtest-dev libbenchmark-dev
+JOBS ?= $(shell nproc)
+
+deps:
+	@missing=""; \
+	for p in $(PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  if [ "$$(id -u)" != 0 ]; then \
+	    echo "primer needs Debian packages that are not installed. Run as root:"; \
+	    echo "  apt-get update && apt-get install -y --no-install-recommends$$missing"; \
+	    exit 1; \
+	  fi; \
+	  apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends $$missing; \
+	fi
+
+build: deps
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_TESTS=ON
+	cmake --build build -j$(JOBS)
+
+demo: build
+	./build/primer demo
+
+test: build
+	ctest --test-dir build --output-on-failure -j$(JOBS)
+	$(MAKE) test-sanitize
+
+# The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a tenth of the
+# randomised trials (PRIMER_TEST_SCALE) to keep `make test` within its time budget.
+test-sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON
+	cmake --build build-asan -j$(JOBS)
+	PRIMER_TEST_SCALE=0.1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)
+
+bench: deps
+	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCHMARKS=ON
+	cmake --build build-bench -j$(JOBS)
+	for b in build-bench/bench/bench_*; do $$b; done

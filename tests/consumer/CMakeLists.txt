@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(primer_consumer LANGUAGES CXX)
+find_package(primer 0.1 CONFIG REQUIRED)
+add_executable(primer_consumer main.cpp)
+target_link_libraries(primer_consumer PRIVATE primer::primer)

@@ -1,0 +1,3 @@
+primer_add_test(ode_integrator test_integrator.cpp)
+primer_add_test(ode_variational test_variational.cpp)
+primer_add_test(ode_hybrid test_hybrid.cpp)
