@@ -1,0 +1,2 @@
+primer_add_test(pmp_control_law test_control_law.cpp)
+primer_add_test(pmp_extremal test_extremal.cpp)

@@ -1,0 +1,4 @@
+primer_add_test(solve_nonlinear test_nonlinear.cpp)
+primer_add_test(solve_continuation test_continuation.cpp)
+primer_add_test(solve_shooting test_shooting.cpp)
+primer_add_test(solve_optimal_control test_optimal_control.cpp)
