@@ -4,7 +4,7 @@
 .PHONY: demo test deps build test-sanitize bench
 
 PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
-            libcli11-dev libgtest-dev libbenchmark-dev
+            libcli11-dev libgtest-dev libbenchmark-dev libglpk-dev
 JOBS ?= $(shell nproc)
 
 deps:

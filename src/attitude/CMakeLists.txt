@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE)
+target_sources(primer PRIVATE pitch.cpp)
