@@ -30,16 +30,16 @@ add_library(primer::primer ALIAS primer)
 target_compile_features(primer PUBLIC cxx_std_20)
 set_target_properties(primer PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON
                                         EXPORT_NAME primer)
-# GCC 12 reports false -Wmaybe-uninitialized positives inside Odeint's copies of fixed-size Eigen
-# vectors; they are silenced, all other warnings stay on.
-target_compile_options(primer PRIVATE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+# GCC 12 reports false (maybe-)uninitialized positives where Odeint copies its scratch Eigen
+# vectors; they are silenced (the sanitizer run covers real ones), all other warnings stay on.
+target_compile_options(primer PRIVATE -Wall -Wextra -Wpedantic $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>)
 target_include_directories(primer PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(primer
-  PUBLIC Eigen3::Eigen Boost::headers
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp)
 # Each area lists its own sources (src/<area>/CMakeLists.txt).
 foreach(area core ode pmp solve orbit attitude io)
   add_subdirectory(src/${area})

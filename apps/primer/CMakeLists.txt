@@ -1,1 +1,5 @@
-
+add_executable(primer_cli main.cpp)
+set_target_properties(primer_cli PROPERTIES OUTPUT_NAME primer RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(primer_cli PRIVATE primer::primer CLI11::CLI11)
+target_compile_options(primer_cli PRIVATE -Wall -Wextra)
+install(TARGETS primer_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

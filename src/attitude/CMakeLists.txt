@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE pitch.cpp)
+target_sources(primer PRIVATE pitch.cpp problem_file.cpp)

@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE error.cpp)
+target_sources(primer PRIVATE error.cpp run.cpp)

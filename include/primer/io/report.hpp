@@ -1,0 +1,41 @@
+#pragma once
+// The family-independent result of solving a problem file, its JSON form and its output folder.
+//
+// JSON (`primer solve --json`): {"problem", "status", "message", "cost", "summary": {"iterations",
+// "residual_norm", "hamiltonian_drift", "max_condition_violation", "switching_residual",
+// "continuation_steps", "wall_time"}, "warnings", ...the family's own fields}.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "primer/io/problem_file.hpp"
+#include "primer/solve/summary.hpp"
+
+namespace primer::io {
+
+// A table written as CSV (a trajectory, a sweep).
+struct table {
+  std::string name;  // file stem: <name>.csv
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+};
+
+struct report {
+  std::string problem;  // the family
+  solve::summary summary;
+  double cost = 0.0;
+  json fields = json::object();  // the family's own result fields
+  std::vector<std::string> warnings;
+  std::vector<table> tables;
+
+  [[nodiscard]] json to_json() const;
+};
+
+// Writes <dir>/result.json and <dir>/<table>.csv atomically: everything goes to a fresh sibling
+// folder first, which replaces `dir` only once complete, so a failure leaves no partial result.
+void write_output_dir(const report& r, const std::filesystem::path& dir);
+
+// CSV text of a table (full double precision).
+std::string to_csv(const table& t);
+
+}  // namespace primer::io

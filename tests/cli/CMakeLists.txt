@@ -1,0 +1,5 @@
+if(TARGET primer_cli)
+  primer_add_test(cli test_cli.cpp)
+  target_compile_definitions(test_cli PRIVATE PRIMER_CLI="$<TARGET_FILE:primer_cli>")
+  add_dependencies(test_cli primer_cli)
+endif()

@@ -1,0 +1,115 @@
+// The command line end to end: the examples of the issue, exit codes, JSON, --out, demo.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "support/tolerance.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using primer::test::near;
+
+struct run_result {
+  int code;
+  std::string out;
+};
+
+run_result run(const std::string& args) {
+  const std::string cmd = std::string(PRIMER_CLI) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string example(const char* name) { return std::string(PRIMER_SOURCE_DIR) + "/examples/attitude/" + name; }
+
+TEST(Cli, TimeOptimalExamplePrintsTheSeedSettlingTime) {
+  const auto r = run("solve " + example("pitch_time.yaml") + " --set x0=[0.3,-0.1] --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "optimal");
+  // Eq. (1.20), Mode I: sqrt(2 x6^2 + 4 x5) + x6.
+  EXPECT_TRUE(near(j["settling_time"].get<double>(), std::sqrt(2 * 0.01 + 1.2) - 0.1, 1e-15));
+  EXPECT_EQ(j["mode"], "I");
+  for (const char* k : {"iterations", "residual_norm", "hamiltonian_drift", "wall_time"})
+    EXPECT_TRUE(j["summary"].contains(k)) << k;
+}
+
+TEST(Cli, InfeasibleSettlingTimeExitsThreeWithTheMinimum) {
+  const auto r = run("solve " + example("pitch_fuel.yaml") + " --set x0=[0.3,0] --set T=0.5 --json");
+  EXPECT_EQ(r.code, 3);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "infeasible");
+  EXPECT_NE(j["message"].get<std::string>().find("1.0954"), std::string::npos);
+}
+
+TEST(Cli, WrongVectorLengthExitsTwoAndNamesTheKey) {
+  const auto r = run("solve " + example("pitch_time.yaml") + " --set x0=[1] --json");
+  EXPECT_EQ(r.code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "error");
+  EXPECT_EQ(j["field"], "x0");
+  EXPECT_NE(j["message"].get<std::string>().find("'x0'"), std::string::npos);
+}
+
+TEST(Cli, BadInputsExitTwo) {
+  for (const char* set : {"--set T=.nan", "--set T=-1", "--set criterion=energy", "--set colour=red",
+                          "--set x0=[a,b]", "--set method=guess"}) {
+    const auto r = run("solve " + example("pitch_fuel.yaml") + " " + set + " --json");
+    EXPECT_EQ(r.code, 2) << set << ": " << r.out;
+    EXPECT_TRUE(nlohmann::json::accept(r.out)) << set;
+  }
+  EXPECT_EQ(run("solve /nonexistent.yaml").code, 2);
+  EXPECT_EQ(run("solve").code, 2);
+}
+
+TEST(Cli, ShootingMethodAgreesThroughTheCommandLine) {
+  const auto a = run("solve " + example("pitch_fuel.yaml") + " --json");
+  const auto b = run("solve " + example("pitch_fuel.yaml") + " --set method=shooting --json");
+  ASSERT_EQ(a.code, 0);
+  ASSERT_EQ(b.code, 0);
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_TRUE(near(jb["fuel"].get<double>(), ja["fuel"].get<double>(), 1e-10));
+}
+
+TEST(Cli, OutWritesResultAndTrajectory) {
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_out";
+  fs::remove_all(dir);
+  const auto r = run("solve " + example("pitch_fuel.yaml") + " --out " + dir.string());
+  ASSERT_EQ(r.code, 0);
+  EXPECT_TRUE(fs::exists(dir / "result.json"));
+  EXPECT_TRUE(fs::exists(dir / "trajectory.csv"));
+  fs::remove_all(dir);
+  // Invalid input writes nothing.
+  EXPECT_EQ(run("solve " + example("pitch_fuel.yaml") + " --set T=-2 --out " + dir.string()).code, 2);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(Cli, DemoWritesTheReport) {
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_demo";
+  fs::remove_all(dir);
+  const auto r = run("demo --out " + dir.string());
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("pitch, time-optimal"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "report.md"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, HelpAndVersion) {
+  EXPECT_EQ(run("--help").code, 0);
+  const auto v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_NE(v.out.find("primer 0."), std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,2 @@
+primer_add_test(io_problem_file test_problem_file.cpp)
+primer_add_test(io_report test_report.cpp)
