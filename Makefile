@@ -33,9 +33,10 @@ test: build
 	$(MAKE) test-sanitize
 
 # The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a tenth of the
-# randomised trials (PRIMER_TEST_SCALE) to keep `make test` within its time budget.
+# randomised trials (PRIMER_TEST_SCALE) to keep `make test` within its time budget. Built at -O0
+# without debug information: with -g the template-heavy sources take 4 times longer to compile.
 test-sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON
 	cmake --build build-asan -j$(JOBS)
 	PRIMER_TEST_SCALE=0.1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)

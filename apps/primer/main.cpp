@@ -39,8 +39,10 @@ void print_error(bool as_json, const std::string& kind, const std::string& messa
 
 void print_human(const primer::io::report& r) {
   std::cout << r.problem << ": " << primer::solve::to_string(r.summary.status);
-  if (r.summary.status == primer::solve::status::optimal) std::cout << ", cost " << r.cost;
-  std::cout << "\n  " << r.summary.report() << "\n";
+  if (r.summary.status == primer::solve::status::optimal)
+    std::cout << ", cost " << r.cost << "\n  " << r.summary.report() << "\n";
+  else
+    std::cout << "\n  " << r.summary.reason << "\n";
   for (const auto& [k, v] : r.fields.items())
     if (k != "arcs") std::cout << "  " << k << ": " << v.dump() << "\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";

@@ -142,6 +142,9 @@ pitch_solution pitch_fuel_optimal(double x5, double x6, double T) {
                        format_number(t_min) + " for this x0 (eq. 1.20); any T >= " +
                        format_number(t_min) + " is feasible";
     s.mode = "";
+    // No control exists, so there is nothing to check.
+    s.summary.residual_norm = s.summary.hamiltonian_drift = s.summary.max_condition_violation =
+        std::numeric_limits<double>::quiet_NaN();
     return s;
   }
   if (x5 == 0.0 && x6 == 0.0) {

@@ -1,0 +1,1 @@
+target_sources(primer PRIVATE kepler.cpp elements.cpp propagate.cpp)
