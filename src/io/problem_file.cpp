@@ -59,7 +59,11 @@ json to_json(const YAML::Node& node, std::string_view where) {
 
 std::string describe(const json& v) {
   if (v.is_number()) return format_number(v.get<double>());
-  if (v.is_string()) return "'" + v.get<std::string>() + "'";
+  if (v.is_string()) {
+    std::string out(1, '\'');  // built up in place: GCC 12 misreports "'" + s as -Wrestrict
+    out.append(v.get<std::string>()).push_back('\'');
+    return out;
+  }
   return v.dump();
 }
 

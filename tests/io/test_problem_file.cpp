@@ -7,19 +7,13 @@
 #include <cmath>
 
 #include "primer/error.hpp"
+#include "support/errors.hpp"
 
 namespace {
 
 namespace io = primer::io;
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const primer::input_error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using primer::test::input_error_message;
 
 TEST(ProblemFile, ScalarsBecomeTypedValues) {
   const auto doc = io::parse_yaml("a: 1.5\nb: [1, -2e-3]\nc: fuel\nd: '3'\ne: .nan\nf: true\n", "t");
@@ -32,12 +26,12 @@ TEST(ProblemFile, ScalarsBecomeTypedValues) {
 }
 
 TEST(ProblemFile, MalformedYamlNamesTheLine) {
-  const auto msg = message_of([] { io::parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml"); });
+  const auto msg = input_error_message([] { io::parse_yaml("a: 1\nb: [1, 2\n", "bad.yaml"); });
   EXPECT_NE(msg.find("bad.yaml: malformed YAML at line"), std::string::npos) << msg;
 }
 
 TEST(ProblemFile, DuplicateKeysAreRejected) {
-  const auto msg = message_of([] { io::parse_yaml("a: 1\na: 2\n", "dup.yaml"); });
+  const auto msg = input_error_message([] { io::parse_yaml("a: 1\na: 2\n", "dup.yaml"); });
   EXPECT_NE(msg.find("'a' is given twice"), std::string::npos) << msg;
 }
 
@@ -57,17 +51,17 @@ TEST(ProblemFile, OverridesReplaceAndNest) {
 
 TEST(KeyReader, MessagesNameKeyRangeAndValue) {
   const auto doc = io::parse_yaml("T: -1\nx0: [1]\nv: [1, nan]\nc: energy\nw: abc\n", "t");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").number("T", 0.0, 10.0); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").number("T", 0.0, 10.0); }),
             "attitude: 'T' must be in [0, 10], got -1");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").vector("x0", 2, -1, 1); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").vector("x0", 2, -1, 1); }),
             "attitude: 'x0' must be a list of 2 numbers, got [1.0]");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").vector("v", 2, -5, 5); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").vector("v", 2, -5, 5); }),
             "attitude: 'v[1]' must be a finite number, got nan");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").choice("c", {"time", "fuel"}); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").choice("c", {"time", "fuel"}); }),
             "attitude: 'c' must be one of time, fuel, got 'energy'");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").number("w", 0, 1); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").number("w", 0, 1); }),
             "attitude: 'w' must be a number, got 'abc'");
-  EXPECT_EQ(message_of([&] { io::key_reader(doc, "attitude").number("missing", 0, 1); }),
+  EXPECT_EQ(input_error_message([&] { io::key_reader(doc, "attitude").number("missing", 0, 1); }),
             "attitude: 'missing' must be given (a number), got nothing");
 }
 

@@ -8,6 +8,7 @@
 
 #include "primer/error.hpp"
 #include "primer/orbit/elements.hpp"
+#include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -240,59 +241,51 @@ TEST(Elements, MeanMotionAndPeriod) {
   EXPECT_NEAR(period(6778.137, 398600.4418), 5553.6, 0.1);
 }
 
-std::string message_of(const auto& call) {
-  try {
-    call();
-  } catch (const primer::input_error& error) {
-    return error.what();
-  }
-  return "no input_error thrown";
-}
 
 TEST(Elements, ErrorsNameTheFieldRangeAndValue) {
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_state(elements3{1, 1.0, 0, 0, 0, 0}, 1);
             }),
             "orbit::to_state: 'e' must be in [0, 1), got 1");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_state(elements2{-2, 0.1, 0, 0}, 1);
             }),
             "orbit::to_state: 'a' must be > 0 and finite, got -2");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_state(elements3{1, 0.1, 4, 0, 0, 0}, 1);
             }),
             "orbit::to_state: 'i' must be in [0, 3.141592653589793], got 4");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_state(elements3{1, 0.1, 1, 0, NAN, 0}, 1);
             }),
             "orbit::to_state: 'argp' must be a finite number, got nan");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_state(elements2{1, 0.1, 0, 0}, 0);
             }),
             "orbit::to_state: 'mu' must be > 0 and finite, got 0");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_elements(state3{{1, 0, 0}, {0, 2, 0}}, 1);
             }),
             "orbit::to_elements: 'state' must be on an ellipse, specific energy v^2/2 - mu/r < 0, "
             "got 1");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_elements(state3{{1, 0, 0}, {-0.5, 0, 0}}, 1);
             }),
             "orbit::to_elements: 'state' must be on an ellipse, eccentricity < 1, got 1");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_elements(state3{{NAN, 0, 0}, {0, 1, 0}}, 1);
             }),
             "orbit::to_elements: 'state.r' must be finite, got [nan, 0, 0]");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_elements(state2{{0, 0}, {0, 1}}, 1);
             }),
             "orbit::to_elements: 'state.r' must be nonzero, got [0, 0]");
-  EXPECT_EQ(message_of([] {
+  EXPECT_EQ(primer::test::input_error_message([] {
               to_elements(state2{{1, 0}, {0, -1}}, 1);
             }),
             "orbit::to_elements: 'state' must be moving counter-clockwise, r_x v_y - r_y v_x > 0, "
             "got -1");
-  EXPECT_EQ(message_of([] { mean_motion(0, 1); }),
+  EXPECT_EQ(primer::test::input_error_message([] { mean_motion(0, 1); }),
             "orbit::mean_motion: 'a' must be > 0 and finite, got 0");
 }
 

@@ -7,6 +7,7 @@
 
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
+#include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -274,33 +275,25 @@ TEST(Kepler, MeanFromEccentricInvertsSolveKepler) {
   }
 }
 
-std::string message_of(const auto& call) {
-  try {
-    call();
-  } catch (const primer::input_error& error) {
-    return error.what();
-  }
-  return "no input_error thrown";
-}
 
 TEST(Kepler, ErrorsNameTheArgumentRangeAndValue) {
-  EXPECT_EQ(message_of([] { solve_kepler(1.0, 1.0); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler(1.0, 1.0); }),
             "orbit::solve_kepler: 'e' must be in [0, 1), got 1");
-  EXPECT_EQ(message_of([] { solve_kepler(1.0, -0.25); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler(1.0, -0.25); }),
             "orbit::solve_kepler: 'e' must be in [0, 1), got -0.25");
-  EXPECT_EQ(message_of([] { solve_kepler(1.0, std::nan("")); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler(1.0, std::nan("")); }),
             "orbit::solve_kepler: 'e' must be in [0, 1), got nan");
-  EXPECT_EQ(message_of([] { solve_kepler(INFINITY, 0.5); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler(INFINITY, 0.5); }),
             "orbit::solve_kepler: 'mean_anomaly' must be a finite number, got inf");
-  EXPECT_EQ(message_of([] { true_from_eccentric(0.0, 1.5); }),
+  EXPECT_EQ(primer::test::input_error_message([] { true_from_eccentric(0.0, 1.5); }),
             "orbit::true_from_eccentric: 'e' must be in [0, 1), got 1.5");
-  EXPECT_EQ(message_of([] { eccentric_from_true(NAN, 0.5); }),
+  EXPECT_EQ(primer::test::input_error_message([] { eccentric_from_true(NAN, 0.5); }),
             "orbit::eccentric_from_true: 'true_anomaly' must be a finite number, got nan");
-  EXPECT_EQ(message_of([] { mean_from_eccentric(0.0, 2.0); }),
+  EXPECT_EQ(primer::test::input_error_message([] { mean_from_eccentric(0.0, 2.0); }),
             "orbit::mean_from_eccentric: 'e' must be in [0, 1), got 2");
-  EXPECT_EQ(message_of([] { solve_kepler_difference(1.0, 0.0, 0.1); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler_difference(1.0, 0.0, 0.1); }),
             "orbit::solve_kepler_difference: 'r0_over_a' must be in (0, 2), got 0");
-  EXPECT_EQ(message_of([] { solve_kepler_difference(1.0, 1.0, 1.5); }),
+  EXPECT_EQ(primer::test::input_error_message([] { solve_kepler_difference(1.0, 1.0, 1.5); }),
             "orbit::solve_kepler_difference: 'sqrt((1 - r0_over_a)^2 + e_sin_e0^2)' must be < 1 "
             "(an ellipse), got 1.5");
   try {

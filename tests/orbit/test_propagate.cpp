@@ -20,6 +20,7 @@
 
 #include "primer/error.hpp"
 #include "primer/orbit/elements.hpp"
+#include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -203,27 +204,19 @@ TEST(Propagate, TwoBodyRhsValueAndAutomaticDerivative) {
   }
 }
 
-std::string message_of(const auto& call) {
-  try {
-    call();
-  } catch (const primer::input_error& error) {
-    return error.what();
-  }
-  return "no input_error thrown";
-}
 
 TEST(Propagate, ErrorsNameTheFieldRangeAndValue) {
   const state2 escaping{{1, 0}, {0, 2}};
-  EXPECT_EQ(message_of([&] { propagate(escaping, 1.0, 1.0); }),
+  EXPECT_EQ(primer::test::input_error_message([&] { propagate(escaping, 1.0, 1.0); }),
             "orbit::propagate: 'state' must be on an ellipse, specific energy v^2/2 - mu/r < 0, "
             "got 1");
   const state3 bound{{1, 0, 0}, {0, 1, 0}};
-  EXPECT_EQ(message_of([&] { propagate(bound, NAN, 1.0); }),
+  EXPECT_EQ(primer::test::input_error_message([&] { propagate(bound, NAN, 1.0); }),
             "orbit::propagate: 'dt' must be a finite number, got nan");
-  EXPECT_EQ(message_of([&] { propagate(bound, 1.0, -3.0); }),
+  EXPECT_EQ(primer::test::input_error_message([&] { propagate(bound, 1.0, -3.0); }),
             "orbit::propagate: 'mu' must be > 0 and finite, got -3");
   const state3 bad{{1, 0, 0}, {0, INFINITY, 0}};
-  EXPECT_EQ(message_of([&] { propagate(bad, 1.0, 1.0); }),
+  EXPECT_EQ(primer::test::input_error_message([&] { propagate(bad, 1.0, 1.0); }),
             "orbit::propagate: 'state.v' must be finite, got [0, inf, 0]");
 }
 

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "primer/ode/hybrid.hpp"
+#include "support/problems.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -16,21 +17,8 @@ namespace pmp = primer::pmp;
 template <int N>
 using vec = Eigen::Matrix<double, N, 1>;
 
-// A nonlinear control-affine problem: forced pendulum x1' = x2, x2' = -sin x1 + cos(x1) u,
-// with a state cost L0 = x1^2 / 2.
-struct pendulum {
-  static constexpr int state_dim = 2;
-  static constexpr int control_dim = 1;
-  template <class S>
-  Eigen::Matrix<S, 2, 1> drift(const S&, const Eigen::Matrix<S, 2, 1>& x) const {
-    using std::sin;
-    return {x(1), -sin(x(0))};
-  }
-  template <class S>
-  Eigen::Matrix<S, 2, 1> input(const S&, const Eigen::Matrix<S, 2, 1>& x) const {
-    using std::cos;
-    return {S(0.0), cos(x(0))};
-  }
+// The forced pendulum of tests/support/problems.hpp with a state cost L0 = x1^2 / 2.
+struct pendulum : primer::test::pendulum {
   template <class S>
   S state_cost(const S&, const Eigen::Matrix<S, 2, 1>& x) const {
     return 0.5 * x(0) * x(0);
@@ -63,14 +51,7 @@ struct rocket {
   }
 };
 
-// The pitch axis of seed 000, eq. (1.10).
-struct pitch {
-  static constexpr int state_dim = 2, control_dim = 1;
-  template <class S>
-  Eigen::Matrix<S, 2, 1> drift(const S&, const Eigen::Matrix<S, 2, 1>& x) const { return {x(1), S(0.0)}; }
-  template <class S>
-  Eigen::Matrix<S, 2, 1> input(const S&, const Eigen::Matrix<S, 2, 1>&) const { return {S(0.0), S(1.0)}; }
-};
+using pitch = primer::test::double_integrator;  // seed 000, eq. (1.10)
 
 TEST(Extremal, DoubleIntegratorCostateEquationsAreThoseOfTheSeed) {
   // Seed eq. (1.13): p5' = 0, p6' = -p5, and H of eq. (1.11) minus the time weight.

@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include "support/problems.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -15,27 +16,10 @@ namespace solve = primer::solve;
 namespace pmp = primer::pmp;
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-struct double_integrator {
-  static constexpr int state_dim = 2, control_dim = 1;
-  template <class S>
-  Eigen::Matrix<S, 2, 1> drift(const S&, const Eigen::Matrix<S, 2, 1>& x) const { return {x(1), S(0.0)}; }
-  template <class S>
-  Eigen::Matrix<S, 2, 1> input(const S&, const Eigen::Matrix<S, 2, 1>&) const { return {S(0.0), S(1.0)}; }
-};
-
-struct pendulum {
-  static constexpr int state_dim = 2, control_dim = 1;
-  template <class S>
-  Eigen::Matrix<S, 2, 1> drift(const S&, const Eigen::Matrix<S, 2, 1>& x) const {
-    using std::sin;
-    return {x(1), -sin(x(0))};
-  }
-  template <class S>
-  Eigen::Matrix<S, 2, 1> input(const S&, const Eigen::Matrix<S, 2, 1>& x) const {
-    using std::cos;
-    return {S(0.0), 1.0 + 0.3 * cos(x(0))};
-  }
-};
+using primer::test::double_integrator;
+// Control matrix 1 + 0.3 cos x1, never zero.
+const primer::test::pendulum pendulum_problem{1.0, 0.3};
+using pendulum = primer::test::pendulum;
 
 using energy_system = pmp::extremal_system<double_integrator, pmp::box_set<1>>;
 energy_system energy(double time_weight) {
@@ -156,7 +140,7 @@ struct mixed_terminal {
 
 TEST(Shooting, JacobianMatchesFiniteDifferencesThroughSwitches) {
   using sys_t = pmp::extremal_system<pendulum, pmp::box_set<1>>;
-  const sys_t sys(pendulum{}, {{pmp::scalar_law(-1.0, 1.0, 0.2, 0.5)}}, 0.5);
+  const sys_t sys(pendulum_problem, {{pmp::scalar_law(-1.0, 1.0, 0.2, 0.5)}}, 0.5);
   solve::boundary_data<2> bc;
   bc.x0 << 0.4, -0.2;
   bc.free_final_time = true;

@@ -175,28 +175,43 @@ linear_guess<Problem::state_dim> linear_energy_guess(
   return g;
 }
 
+// Calls f(mode, t, z) at 8 points inside every step of an extremal and at its end: a sampling
+// fine enough for the extremes of smooth controls between switches.
+template <int N2, class F>
+void sample_extremal(const extremal<N2>& e, F&& f) {
+  constexpr int per_step = 8;
+  for (const auto& seg : e.flow.segments) {
+    const auto& tr = seg.trajectory;
+    for (const auto& st : tr.steps())
+      for (int k = 0; k < per_step; ++k) {
+        const double dt = st.h * k / per_step;
+        f(seg.mode, st.t + dt, tr.partial_step(st, dt));
+      }
+    f(seg.mode, tr.t_end(), tr.x_end());
+  }
+}
+
 // The largest control of an extremal relative to the set's bounds (0 when unbounded).
 template <class System, int N2>
 double bound_ratio(const System& sys, const pmp::box_set<System::m>& bounds, const extremal<N2>& e) {
   double ratio = 0.0;
-  for (const auto& seg : e.flow.segments)
-    for (const auto& st : seg.trajectory.steps()) {
-      const auto u = sys.control(seg.mode, st.t, st.x);
-      for (int i = 0; i < System::m; ++i) {
-        const auto& law = bounds.laws[i];
-        if (u(i) > 0 && std::isfinite(law.hi())) ratio = std::max(ratio, u(i) / law.hi());
-        if (u(i) < 0 && std::isfinite(law.lo())) ratio = std::max(ratio, u(i) / law.lo());
-      }
+  sample_extremal(e, [&](int mode, double t, const mat<double, N2>& z) {
+    const auto u = sys.control(mode, t, z);
+    for (int i = 0; i < System::m; ++i) {
+      const auto& law = bounds.laws[i];
+      if (u(i) > 0 && std::isfinite(law.hi())) ratio = std::max(ratio, u(i) / law.hi());
+      if (u(i) < 0 && std::isfinite(law.lo())) ratio = std::max(ratio, u(i) / law.lo());
     }
+  });
   return ratio;
 }
 template <class System, int N2>
 double bound_ratio(const System& sys, const pmp::ball_set<System::m>& bounds, const extremal<N2>& e) {
   double ratio = 0.0;
   if (!std::isfinite(bounds.magnitude.hi())) return 0.0;
-  for (const auto& seg : e.flow.segments)
-    for (const auto& st : seg.trajectory.steps())
-      ratio = std::max(ratio, sys.control(seg.mode, st.t, st.x).norm() / bounds.magnitude.hi());
+  sample_extremal(e, [&](int mode, double t, const mat<double, N2>& z) {
+    ratio = std::max(ratio, sys.control(mode, t, z).norm() / bounds.magnitude.hi());
+  });
   return ratio;
 }
 
@@ -242,9 +257,14 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
   };
   std::string failure;
 
-  // Stages 1-3 at a fixed final time T: the energy-optimal solution within the bounds, or
-  // nothing (with `failure` saying why).
-  auto energy_within_bounds = [&](double T) -> std::optional<Eigen::VectorXd> {
+  // Stages 1-2 at a fixed final time T: the energy-optimal solution without bounds and the
+  // ratio beta0 of its largest control to the bounds (slightly enlarged), or nothing (with
+  // `failure` saying why).
+  struct unbounded_energy {
+    Eigen::VectorXd y;
+    double beta0;
+  };
+  auto energy_without_bounds = [&](double T) -> std::optional<unbounded_energy> {
     boundary_data<n> b = bc;
     b.free_final_time = false;
     b.tf = T;
@@ -263,38 +283,43 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
     res.stages.push_back("T = " + format_number(T) + ": linear energy guess E = " +
                          format_number(lg.energy) + ", energy without bounds in " +
                          std::to_string(r0.iterations) + " iterations");
-    const double beta0 = 1.05 * bound_ratio(sh0.system(), target, sh0.evaluate(r0.y));
-    if (beta0 <= 1.0) return r0.y;
+    return unbounded_energy{r0.y, 1.05 * bound_ratio(sh0.system(), target, sh0.evaluate(r0.y))};
+  };
+  // Stage 3: from the unbounded solution to the bounds at the same T.
+  auto within_bounds = [&](double T, const unbounded_energy& e) -> std::optional<Eigen::VectorXd> {
+    if (e.beta0 <= 1.0) return e.y;
     auto at_beta = [&](double lambda, const Eigen::VectorXd& guess) {
-      return solve_stage(make_fixed(std::pow(beta0, 1.0 - lambda), 1.0, T), guess);
+      return solve_stage(make_fixed(std::pow(e.beta0, 1.0 - lambda), 1.0, T), guess);
     };
     // The first point (beta0) is stage 2's solution, the bounds being inactive there.
-    const auto c = continue_path(at_beta, 0.0, 1.0, r0.y, opt.continuation);
+    const auto c = continue_path(at_beta, 0.0, 1.0, e.y, opt.continuation);
     sum.continuation_steps += c.steps;
     if (!c.success) {
       failure = "bound continuation at T = " + format_number(T) + " stopped at beta = " +
-                format_number(std::pow(beta0, 1.0 - c.lambda)) +
+                format_number(std::pow(e.beta0, 1.0 - c.lambda)) +
                 " times the bounds: the target may be out of reach within T with these bounds";
       return std::nullopt;
     }
-    res.stages.push_back("bounds from " + format_number(beta0) + "x to 1x: " +
+    res.stages.push_back("bounds from " + format_number(e.beta0) + "x to 1x: " +
                          std::to_string(c.steps) + " steps");
     return c.y;
   };
 
-  // Stage 4, the cost homotopy, on a family of shooters make(eps).
-  auto cost_homotopy = [&](auto make, const Eigen::VectorXd& y0) -> std::optional<Eigen::VectorXd> {
+  // Stage 4, the cost homotopy from eps0 down to 0, on a family of shooters make(eps).
+  auto cost_homotopy = [&](auto make, const Eigen::VectorXd& y0,
+                           double eps0 = 1.0) -> std::optional<Eigen::VectorXd> {
     auto at_eps = [&](double lambda, const Eigen::VectorXd& guess) {
-      return solve_stage(make(1.0 - lambda, guess), guess);
+      return solve_stage(make(eps0 * (1.0 - lambda), guess), guess);
     };
     const auto c = continue_path(at_eps, 0.0, 1.0, y0, opt.continuation);
     sum.continuation_steps += c.steps;
     if (!c.success) {
-      failure = "cost homotopy stopped at eps = " + format_number(1.0 - c.lambda) + " (" +
+      failure = "cost homotopy stopped at eps = " + format_number(eps0 * (1.0 - c.lambda)) + " (" +
                 to_string(c.last.status) + ")";
       return std::nullopt;
     }
-    res.stages.push_back("cost homotopy eps 1 -> 0: " + std::to_string(c.steps) + " steps");
+    res.stages.push_back("cost homotopy eps " + format_number(eps0) + " -> 0: " +
+                         std::to_string(c.steps) + " steps");
     return c.y;
   };
 
@@ -304,7 +329,9 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
   for (int i = 0; i < system::law_count; ++i)
     time_optimal = time_optimal && target_system.law(i).l1() == 0.0 && target_system.law(i).l2() == 0.0;
   if (!bc.free_final_time) {
-    const auto ye = energy_within_bounds(bc.tf);
+    const auto e = energy_without_bounds(bc.tf);
+    if (!e) return finish(status::not_converged, failure);
+    const auto ye = within_bounds(bc.tf, *e);
     if (!ye) return finish(status::not_converged, failure);
     const auto yc = cost_homotopy(
         [&](double eps, const Eigen::VectorXd&) { return make_fixed(1.0, eps, bc.tf); }, *ye);
@@ -317,13 +344,19 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
     // bang-bang problem with T free.
     const auto lg = linear_energy_guess(problem, terminal, bc, theta0, time_weight, opt);
     if (!lg.ok) return finish(status::not_converged, "the linear minimum-energy guess failed");
-    // Start above the linear estimate: stepping down in T is cheap, a T below T* costs a failed
-    // bound continuation.
-    double T0 = 2.0 * lg.tf;
-    std::optional<Eigen::VectorXd> ye;
-    for (int widen = 0; widen < 8 && !ye; ++widen, T0 *= 2.0) ye = energy_within_bounds(T0);
+    // Lengthen T until the unbounded energy solution respects the bounds (its controls fall
+    // roughly like 1/T^2 for a double integrator, hence the square root), so that the family
+    // starts inside the feasible region without a bound continuation.
+    double T0 = lg.tf;
+    std::optional<unbounded_energy> e;
+    for (int widen = 0; widen < 40; ++widen) {
+      e = energy_without_bounds(T0);
+      if (!e) return finish(status::not_converged, failure);
+      if (e->beta0 <= 1.0) break;
+      T0 *= std::max(1.1, std::sqrt(e->beta0));
+    }
+    const auto ye = within_bounds(T0, *e);
     if (!ye) return finish(status::not_converged, failure);
-    T0 /= 2.0;
     continuation_options down = opt.continuation;
     down.min_step = 1e-6;
     nonlinear_options short_budget = opt.nonlinear;
@@ -338,8 +371,10 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
     // positively homogeneous of degree 1 in p for a bang-bang law: H(k p) = k (H(p) + w_t) - w_t.
     nonlinear_result shot;
     double T_shot = T0;
+    Eigen::VectorXd y_last = *ye;  // the last energy solution of the family
     auto try_bang_bang = [&](double lambda, const Eigen::VectorXd& ye_l) {
       T_shot = T0 * (1.0 - lambda);
+      y_last = ye_l;
       const shooter fin = make(1.0, 0.0, T_shot);
       mat<double, 2 * n> z0;
       z0 << bc.x0, ye_l.head(n);
@@ -359,13 +394,29 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
     sum.continuation_steps += c.steps;
     res.stages.push_back("energy within bounds, T from " + format_number(T0) + " down to " +
                          format_number(T_shot) + " in " + std::to_string(c.steps) + " steps");
-    if (shot.status != nonlinear_status::converged)
-      return finish(status::not_converged,
-                    std::string("bang-bang shooting from the energy solutions down to T = ") +
-                        format_number(T_shot) + ": " + to_string(shot.status));
-    const auto& r = shot;
-    res.stages.push_back("bang-bang shooting with T free: " + std::to_string(r.iterations) + " iterations");
-    y = r.y;
+    if (shot.status == nonlinear_status::converged) {
+      res.stages.push_back("bang-bang shooting with T free: " + std::to_string(shot.iterations) +
+                           " iterations");
+      y = shot.y;
+    } else {
+      // The fixed-T energy solution (cost |u|^2 / 2) with its costate scaled by k is exactly the
+      // solution of the free-T problem with cost w_t + (k / 2) |u|^2 when k makes H = 0; from
+      // there the cost homotopy in eps = l2 runs with T free down to the bang-bang problem.
+      const shooter energy = make_fixed(1.0, 1.0, T_shot);
+      mat<double, 2 * n> z0;
+      z0 << bc.x0, y_last.head(n);
+      const double h_e = energy.system().hamiltonian(energy.system().mode_at(bc.t0, z0), bc.t0, z0);
+      const double k = time_weight / (h_e + time_weight);
+      if (!(k > 0.0) || !std::isfinite(k))
+        return finish(status::not_converged, "the energy solution near the minimum time gives no costate scale");
+      Eigen::VectorXd y0(y_last.size() + 1);
+      y0 << k * y_last.head(n), k * y_last.segment(n, Terminal::count),
+          y_last.segment(n + Terminal::count, Terminal::parameters), T_shot;
+      const auto yc = cost_homotopy(
+          [&](double eps, const Eigen::VectorXd& guess) { return make(1.0, eps, tf_of(guess)); }, y0, k);
+      if (!yc) return finish(status::not_converged, failure);
+      y = *yc;
+    }
   } else {
     // Free final time with a smooth cost: the homotopy on the free-time problem itself.
     const auto lg = linear_energy_guess(problem, terminal, bc, theta0, time_weight, opt);
