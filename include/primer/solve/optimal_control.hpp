@@ -17,10 +17,17 @@
 //      turns the smooth energy-optimal control into the bang-bang or on-off one.
 // Stages 2-4 run at a fixed final time, where for linear dynamics every member of the homotopy is
 // a convex problem with a unique solution, so the paths have no folds. A time-optimal problem
-// (free T, bang-bang) instead follows the energy solutions within the bounds down in T to the
-// minimum time, where they tend to the bang-bang control, rescales the costate to H = 0 and
-// shoots on the bang-bang problem with T free. (A free-T homotopy path in the bounds can fold: for
-// the harmonic oscillator the local minimum of T + E(T) it follows vanishes.)
+// (free T, bang-bang) first lengthens T until the unbounded energy solution respects the bounds,
+// then follows the energy solutions within the bounds down in T towards the minimum time, where
+// they tend to the bang-bang control; after each step it rescales the costate to H = 0 and tries
+// the bang-bang problem with T free. If that never converges, the last energy solution, rescaled,
+// is exactly a solution of the free-T problem with cost w_t + (k/2)|u|^2, and the cost homotopy
+// runs from eps = k to 0 with T free. (A free-T homotopy path in the bounds from far away can
+// fold: for the harmonic oscillator the local minimum of T + E(T) it follows vanishes.)
+// Other free-T problems (a smooth cost) run stages 1, 2 and 4 on the free-T problem itself.
+//
+// Not covered: singular arcs (the propagation stops with `sliding` and the solve reports it),
+// and the Hamiltonian-drift check assumes an autonomous problem (H constant along extremals).
 #include <boost/math/tools/minima.hpp>
 
 #include <algorithm>
