@@ -26,7 +26,8 @@
 // fold: for the harmonic oscillator the local minimum of T + E(T) it follows vanishes.)
 // Other free-T problems (a smooth cost) run stages 1, 2 and 4 on the free-T problem itself.
 //
-// Not covered: singular arcs (the propagation stops with `sliding` and the solve reports it),
+// Not covered: singular arcs (the propagation stops with `sliding`, which the shooting counts as a
+// failed evaluation, so the solve ends not_converged),
 // and the Hamiltonian-drift check assumes an autonomous problem (H constant along extremals).
 #include <boost/math/tools/minima.hpp>
 
