@@ -152,7 +152,7 @@ std::optional<double> pitch_fuel_lp(double x5, double x6, double T, int cells) {
   const double h = T / cells;
   return primer::test::min_fuel_lp(Eigen::Vector2d(x5 + x6 * T, x6), cells, h, [&](int k) {
     const double tk = k * h;
-    return Eigen::VectorXd(Eigen::Vector2d(h * (T - tk - h / 2), h));
+    return Eigen::MatrixXd(Eigen::Vector2d(h * (T - tk - h / 2), h));
   });
 }
 

@@ -1,5 +1,8 @@
 // Shooting residuals and exact Jacobians, against closed-form linear-quadratic solutions and
 // finite differences.
+// GCC 12 misreads Eigen's copies of zero-size fixed vectors (no free parameters) as overreads.
+#pragma GCC diagnostic ignored "-Wstringop-overread"
+
 #include "primer/solve/shooting.hpp"
 
 #include <gtest/gtest.h>

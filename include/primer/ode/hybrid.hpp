@@ -48,6 +48,10 @@ struct hybrid_options {
   int max_switches = 1000;  // beyond this the integration stops with too_many_switches
   bool stm = false;         // also integrate the state-transition matrix
   bool keep_trajectory = false;  // keep the dense output of each segment (not with stm)
+  // When > 0, steps are limited to this fraction of |t1 - t0|. Events are found from the signs of
+  // the guards at step ends, so a guard that crosses zero twice within one step goes unseen;
+  // smooth (e.g. linear) dynamics otherwise take steps as long as the whole span.
+  double max_step_fraction = 0.0;
 };
 
 template <int N>
@@ -97,6 +101,9 @@ hybrid_outcome<Sys::dim> propagate(const Sys& sys, int mode, double t0,
   if (opt.stm && opt.keep_trajectory)
     throw std::logic_error("ode::propagate: keep_trajectory is not available with stm");
   hybrid_outcome<N> res;
+  hybrid_options local = opt;
+  if (opt.max_step_fraction > 0.0 && t1 != t0)
+    local.ode.max_step = std::min(opt.ode.max_step, opt.max_step_fraction * std::abs(t1 - t0));
   double t = t0;
   vec<N> x = x0;
   Eigen::Matrix<double, N, N> phi = Eigen::Matrix<double, N, N>::Identity();
@@ -113,7 +120,7 @@ hybrid_outcome<Sys::dim> propagate(const Sys& sys, int mode, double t0,
                           },
                           direction::falling});
       auto rhs = [&f](double tt, const vec<M>& y, vec<M>& dy) { augmented_rhs<N>(f, tt, y, dy); };
-      const auto out = integrate<M>(rhs, t, pack<N>(x, phi), t1, opt.ode, events);
+      const auto out = integrate<M>(rhs, t, pack<N>(x, phi), t1, local.ode, events);
       res.accepted_steps += out.accepted_steps;
       res.rhs_evaluations += out.rhs_evaluations;
       st = out.status;
@@ -131,7 +138,7 @@ hybrid_outcome<Sys::dim> propagate(const Sys& sys, int mode, double t0,
       hybrid_segment<N> seg;
       seg.mode = mode;
       const auto out =
-          integrate<N>(rhs, t, x, t1, opt.ode, events, opt.keep_trajectory ? &seg.trajectory : nullptr);
+          integrate<N>(rhs, t, x, t1, local.ode, events, opt.keep_trajectory ? &seg.trajectory : nullptr);
       if (opt.keep_trajectory) res.segments.push_back(std::move(seg));
       res.accepted_steps += out.accepted_steps;
       res.rhs_evaluations += out.rhs_evaluations;

@@ -50,6 +50,7 @@ struct optimal_control_options {
     o.ode.rtol = 1e-13;
     o.ode.atol = 1e-13;
     o.max_switches = 200;
+    o.max_step_fraction = 1.0 / 32;  // switching functions may cross zero twice in a long step
     return o;
   }();
   nonlinear_options nonlinear;
@@ -400,6 +401,11 @@ optimal_control_result<2 * Problem::state_dim> solve_optimal_control(
     continuation_result c;
     if (!first_try) c = continue_path(at_T, 0.0, 1.0, *ye, down, try_bang_bang);
     sum.continuation_steps += c.steps;
+    // At the end of the family (nearest T*), one more attempt with the full iteration budget.
+    if (shot.status != nonlinear_status::converged) {
+      short_budget = opt.nonlinear;
+      try_bang_bang(c.lambda, y_last);
+    }
     res.stages.push_back("energy within bounds, T from " + format_number(T0) + " down to " +
                          format_number(T_shot) + " in " + std::to_string(c.steps) + " steps");
     if (shot.status == nonlinear_status::converged) {

@@ -1,0 +1,96 @@
+#pragma once
+// Reaction-jet control of the coupled roll and yaw axes of a satellite in a circular orbit.
+//
+// Seed 000_1a232b0191bd1e3e.txt, eq. (1.9), normalised as in eq. (1.8) (c = t_m Omega):
+//     x1' = x2,   x2' = c x4 + u1,   x3' = x4,   x4' = -c x2 + u2,   |u1|, |u2| <= 1,
+// x1 = roll psi, x3 = yaw theta, x2 and x4 their rates; to be brought to the origin.
+// Time-optimal control (section 1.5b): bang-bang, sigma = (p2, p4) of eq. (1.16), at most three
+// switches in all, the twelve modes of Table 1.2.
+//
+// The exact flow over an arc of constant u is written with w = x2 + i x4, z = x1 + i x3,
+// U = u1 + i u2 (then w' = -i c w + U, z' = w):
+//     w(t) = e^{-ict} w0 + U t phi1(-ict),   z(t) = z0 + w0 t phi1(-ict) + U t^2 phi2(-ict),
+// phi1(s) = (e^s - 1) / s, phi2(s) = (e^s - 1 - s) / s^2 (series near s = 0, so c = 0 is exact).
+// This is the fundamental matrix of eq. (1.23) applied to the state and integrated over the arc.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "primer/solve/summary.hpp"
+
+namespace primer::attitude {
+
+// The roll/yaw dynamics, both as a control-affine problem for the PMP engine and with its exact
+// arc flow for the switching-time fast path (solve/arcs.hpp).
+struct roll_yaw_jets {
+  static constexpr int state_dim = 4;
+  static constexpr int control_dim = 2;
+  static constexpr int n = 4;
+  static constexpr int m = 2;
+  double c = 0.1;  // normalised orbital rate t_m Omega (eq. 1.8)
+
+  template <class S>
+  Eigen::Matrix<S, 4, 1> drift(const S&, const Eigen::Matrix<S, 4, 1>& x) const {
+    return {x(1), c * x(3), x(3), -c * x(1)};
+  }
+  template <class S>
+  Eigen::Matrix<S, 4, 2> input(const S&, const Eigen::Matrix<S, 4, 1>&) const {
+    Eigen::Matrix<S, 4, 2> g = Eigen::Matrix<S, 4, 2>::Zero();
+    g(1, 0) = S(1.0);
+    g(3, 1) = S(1.0);
+    return g;
+  }
+  Eigen::Matrix<double, 4, 2> input() const { return input(0.0, Eigen::Vector4d::Zero().eval()); }
+  Eigen::Vector4d rate(const Eigen::Vector4d& x, const Eigen::Vector2d& u) const;
+  Eigen::Vector4d flow(double tau, const Eigen::Vector4d& x, const Eigen::Vector2d& u) const;
+};
+
+// A stretch of constant (u1, u2).
+struct jets_arc {
+  double duration = 0.0;
+  Eigen::Vector2d u = Eigen::Vector2d::Zero();
+};
+
+enum class roll_yaw_model { exact, seed };
+
+// A roll/yaw manoeuvre with its figures and optimality evidence.
+struct roll_yaw_solution {
+  solve::summary summary;
+  std::string mode;                  // Table 1.2 label, e.g. "I.2"; "" when none applies
+  double settling_time = 0.0;
+  double fuel = 0.0;                 // int (|u1| + |u2|)
+  double cost = 0.0;
+  std::vector<jets_arc> arcs;
+  std::array<std::vector<double>, 2> switch_times;  // per channel u1, u2
+  Eigen::Vector4d costate0 = Eigen::Vector4d::Zero();  // p(0) (normal, H = 0)
+  double terminal_miss = 0.0;        // |x(T)| of the exact flow under the arcs
+};
+
+// The twelve modes of Table 1.2: the (u1, u2) of the four intervals.
+struct table_mode {
+  const char* label;
+  std::array<std::array<int, 2>, 4> u;
+};
+const std::array<table_mode, 12>& time_optimal_modes();
+
+// The Table 1.2 label of an arc sequence (zero-length intervals allowed to vanish); "" if none.
+std::string time_optimal_mode_label(const std::vector<jets_arc>& arcs);
+
+// Time-optimal roll/yaw control. model exact: the switching times solve the exact equations of
+// eq. (1.24) by Newton from the c = 0 solution, certified by the maximum principle (p0 from the
+// switches and H = 0, sign of p2, p4 on every arc); the generic PMP engine is the fallback.
+// model seed: the first-order-in-c relations of Appendix I.1, eqs. (I.1)-(I.6).
+roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c,
+                                        roll_yaw_model model = roll_yaw_model::exact);
+
+// The initial state of Appendix I.1 (first order in c) for a mode and its intervals tau1..tau4:
+// eqs. (I.1)-(I.3) for Modes I.1-I.3, transformed by eqs. (I.4)-(I.6) for Modes II-IV.
+Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const std::array<double, 4>& tau,
+                                                double c);
+
+// The time-optimal solution of each axis alone at c = 0: the starting point of the exact solve.
+std::vector<jets_arc> roll_yaw_decoupled_guess(const Eigen::Vector4d& x0);
+
+}  // namespace primer::attitude
