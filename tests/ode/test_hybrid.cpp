@@ -102,4 +102,32 @@ TEST(Hybrid, SlidingModeIsStoppedWithAReason) {
   EXPECT_LT(std::abs(out.x(1)), sys.k);
 }
 
+// Regression: x' = 1 integrates exactly, so the integrator takes the whole span in one step, and
+// a guard that is positive at both ends but negative on (0.3, 0.6) went unseen.
+struct two_crossings {
+  static constexpr int dim = 1;
+  template <class S>
+  Eigen::Matrix<S, 1, 1> rhs(int, const S&, const Eigen::Matrix<S, 1, 1>&) const {
+    return Eigen::Matrix<S, 1, 1>(S(1.0));
+  }
+  int guard_count(int) const { return 1; }
+  template <class S>
+  S guard(int m, int, const S&, const Eigen::Matrix<S, 1, 1>& x) const {
+    const S g = (x(0) - 0.3) * (x(0) - 0.6);
+    return m == 0 ? g : S(-g);
+  }
+  int next_mode(int m, int) const { return 1 - m; }
+};
+
+TEST(Hybrid, GuardCrossingTwiceWithinTheSpanIsFoundWithAStepLimit) {
+  ode::hybrid_options opt;
+  const auto unlimited = ode::propagate(two_crossings{}, 0, 0.0, vec<1>(0.0), 1.0, opt);
+  EXPECT_TRUE(unlimited.switches.empty());  // the limitation the option exists for
+  opt.max_step_fraction = 1.0 / 32;
+  const auto limited = ode::propagate(two_crossings{}, 0, 0.0, vec<1>(0.0), 1.0, opt);
+  ASSERT_EQ(limited.switches.size(), 2u);
+  EXPECT_TRUE(near(limited.switches[0].t, 0.3, 1e-12));
+  EXPECT_TRUE(near(limited.switches[1].t, 0.6, 1e-12));
+}
+
 }  // namespace
