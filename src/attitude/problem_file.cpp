@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "primer/attitude/pitch.hpp"
+#include "primer/attitude/roll_yaw.hpp"
 #include "primer/error.hpp"
 
 namespace primer::attitude {
@@ -12,8 +13,8 @@ namespace primer::attitude {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-const std::vector<std::string> accepted_keys = {"problem", "actuator", "axes", "criterion",
-                                                "x0",      "T",        "method"};
+const std::vector<std::string> accepted_keys = {"problem", "actuator", "axes",  "criterion", "x0",
+                                                "T",       "c",        "method", "model"};
 
 // Pitch response sampled along the arcs (both sides of every switch), exact.
 io::table trajectory(double x5, double x6, const std::vector<control_arc>& arcs) {
@@ -41,24 +42,30 @@ std::string fmt(double v, const char* f = "%.6g") {
 
 }  // namespace
 
-io::report solve_file(const io::json& doc) {
-  io::key_reader keys(doc, "attitude");
-  keys.ignore("problem");
-  keys.choice("actuator", {"jets"}, "jets");
-  keys.choice("axes", {"pitch"}, "pitch");
-  const std::string crit = keys.choice("criterion", {"time", "fuel"});
-  const std::string meth = keys.choice("method", {"closed_form", "shooting"}, "closed_form");
-  const auto x0 = keys.vector("x0", 2, -inf, inf);
-  double T = 0.0;
-  if (crit == "fuel") {
-    T = keys.number("T", 0.0, inf);
-    if (T == 0.0) throw_input_error("attitude", "T", "> 0", T);
-  } else if (keys.has("T")) {
-    throw input_error("T", "attitude: 'T' applies only to criterion: fuel (the time-optimal settling "
-                           "time is the result), got T with criterion: time");
-  }
-  keys.finish(accepted_keys);
+namespace {
 
+const char* units = "normalised: tau = t / t_m, t_m = sqrt(A / M0); u = M / M0; c = t_m Omega (eq. 1.8)";
+
+void pmp_checks(io::report& r, double terminal_miss) {
+  r.fields["pmp_checks"] = {{"terminal_miss", terminal_miss},
+                            {"switching_residual", r.summary.switching_residual},
+                            {"max_condition_violation", r.summary.max_condition_violation},
+                            {"hamiltonian_drift", r.summary.hamiltonian_drift}};
+}
+
+void warn_large_angles(io::report& r, const std::vector<double>& x0, std::initializer_list<int> angles,
+                       std::initializer_list<const char*> names) {
+  auto name = names.begin();
+  for (int k : angles) {
+    if (std::abs(x0[k]) > 0.5)
+      r.warnings.push_back(std::string("|") + *name + "| = " + format_number(std::abs(x0[k])) +
+                           " rad exceeds 0.5: the linearised model of eq. (1.7) is a rough guide there");
+    ++name;
+  }
+}
+
+io::report pitch_report(const std::string& crit, const std::string& meth, const std::vector<double>& x0,
+                        double T) {
   const criterion c = crit == "time" ? criterion::time : criterion::fuel;
   const pitch_solution s = meth == "shooting" ? pitch_shooting(c, x0[0], x0[1], T)
                            : c == criterion::time ? pitch_time_optimal(x0[0], x0[1])
@@ -68,13 +75,11 @@ io::report solve_file(const io::json& doc) {
   r.summary = s.summary;
   const bool solved = s.summary.status == solve::status::optimal;
   r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
-  if (std::abs(x0[0]) > 0.5)
-    r.warnings.push_back("|x5| = " + format_number(std::abs(x0[0])) +
-                         " rad exceeds 0.5: the linearised model of eq. (1.7) is a rough guide there");
+  warn_large_angles(r, x0, {0}, {"x5"});
   r.fields = {{"actuator", "jets"}, {"axes", "pitch"}, {"criterion", crit}, {"method", meth}, {"x0", x0}};
   if (c == criterion::fuel) r.fields["T"] = T;
   r.fields["min_settling_time"] = s.min_settling_time;
-  r.fields["units"] = "normalised: tau = t / t_m, t_m = sqrt(A / M0); u3 = M3 / M0 (eq. 1.8)";
+  r.fields["units"] = units;
   if (!solved) return r;
   io::json arcs = io::json::array();
   for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u3", a.u}});
@@ -83,8 +88,91 @@ io::report solve_file(const io::json& doc) {
   r.fields["fuel"] = s.fuel;
   r.fields["switch_times"] = s.switch_times;
   r.fields["arcs"] = arcs;
+  pmp_checks(r, pitch_apply(x0[0], x0[1], s.arcs).norm());
   r.tables.push_back(trajectory(x0[0], x0[1], s.arcs));
   return r;
+}
+
+// Roll/yaw response sampled along the arcs, by the exact flow.
+io::table roll_yaw_trajectory(double c, const Eigen::Vector4d& x0, const std::vector<jets_arc>& arcs) {
+  io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "u1", "u2"}, {}};
+  const roll_yaw_jets model{c};
+  double tau = 0.0;
+  Eigen::Vector4d x = x0;
+  constexpr int per_arc = 40;
+  for (const auto& a : arcs) {
+    for (int k = 0; k <= per_arc; ++k) {
+      const double s = a.duration * k / per_arc;
+      const Eigen::Vector4d y = model.flow(s, x, a.u);
+      t.rows.push_back({tau + s, y(0), y(1), y(2), y(3), a.u(0), a.u(1)});
+    }
+    x = model.flow(a.duration, x, a.u);
+    tau += a.duration;
+  }
+  return t;
+}
+
+io::report roll_yaw_report(const std::string& meth, const std::string& model, const std::vector<double>& x0v,
+                           double c) {
+  const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
+  const roll_yaw_solution s =
+      meth == "shooting" ? roll_yaw_time_optimal_shooting(x0, c)
+                         : roll_yaw_time_optimal(x0, c, model == "seed" ? roll_yaw_model::seed : roll_yaw_model::exact);
+  io::report r;
+  r.problem = "attitude";
+  r.summary = s.summary;
+  const bool solved = s.summary.status == solve::status::optimal;
+  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  warn_large_angles(r, x0v, {0, 2}, {"x1", "x3"});
+  r.fields = {{"actuator", "jets"}, {"axes", "roll_yaw"}, {"criterion", "time"}, {"method", meth},
+              {"model", model},     {"c", c},             {"x0", x0v},         {"units", units}};
+  if (!solved) return r;
+  io::json arcs = io::json::array();
+  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["fuel"] = s.fuel;
+  r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}};
+  r.fields["arcs"] = arcs;
+  r.fields["terminal_miss"] = s.terminal_miss;
+  pmp_checks(r, s.terminal_miss);
+  r.tables.push_back(roll_yaw_trajectory(c, x0, s.arcs));
+  return r;
+}
+
+}  // namespace
+
+io::report solve_file(const io::json& doc) {
+  io::key_reader keys(doc, "attitude");
+  keys.ignore("problem");
+  keys.choice("actuator", {"jets"}, "jets");
+  const std::string axes = keys.choice("axes", {"pitch", "roll_yaw"}, "pitch");
+  const std::string crit = keys.choice("criterion", {"time", "fuel"});
+  const std::string meth = keys.choice("method", {"closed_form", "shooting"}, "closed_form");
+  const std::string model = keys.choice("model", {"exact", "seed"}, "exact");
+  const auto x0 = keys.vector("x0", axes == "pitch" ? 2 : 4, -inf, inf);
+  double T = 0.0;
+  if (crit == "fuel") {
+    T = keys.number("T", 0.0, inf);
+    if (T == 0.0) throw_input_error("attitude", "T", "> 0", T);
+  } else if (keys.has("T")) {
+    throw input_error("T", "attitude: 'T' applies only to criterion: fuel (the time-optimal settling "
+                           "time is the result), got T with criterion: time");
+  }
+  double c = 0.0;
+  if (axes == "roll_yaw") {
+    c = keys.number("c", 0.0, 10.0, 0.1);
+    if (crit != "time")
+      throw_input_error("attitude", "criterion", "time for axes: roll_yaw in this version", "'" + crit + "'");
+    if (meth == "shooting" && model == "seed")
+      throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
+  } else if (keys.has("c")) {
+    throw input_error("c", "attitude: 'c' couples roll and yaw and applies only to axes: roll_yaw (the "
+                           "pitch axis, eq. 1.10, does not depend on it)");
+  }
+  keys.finish(accepted_keys);
+  // The pitch closed forms of the seed are exact: model seed and exact coincide there.
+  return axes == "pitch" ? pitch_report(crit, meth, x0, T) : roll_yaw_report(meth, model, x0, c);
 }
 
 std::vector<std::vector<std::string>> demo_rows() {
@@ -108,6 +196,22 @@ std::vector<std::vector<std::string>> demo_rows() {
   add("pitch, fuel-optimal", "closed form (1.30)", 0.3, -0.1, 2.0, pitch_fuel_optimal(0.3, -0.1, 2.0));
   add("pitch, fuel-optimal", "shooting", 0.3, -0.1, 2.0, pitch_shooting(criterion::fuel, 0.3, -0.1, 2.0));
   add("pitch, fuel-optimal", "closed form (1.30)", 0.3, 0.0, 0.5, pitch_fuel_optimal(0.3, 0.0, 0.5));
+  // Roll/yaw, the initial angles of Fig. 1.9, c = 0.1.
+  const Eigen::Vector4d x0(0.087, 0.0, 0.099, 0.0);
+  auto add_ry = [&](const char* method, const roll_yaw_solution& s) {
+    std::string detail;
+    detail.append("mode ").append(s.mode).append(", u1 switches at");
+    for (double t : s.switch_times[0]) detail.append(" ").append(fmt(t, "%.10f"));
+    detail.append(", u2 at");
+    for (double t : s.switch_times[1]) detail.append(" ").append(fmt(t, "%.10f"));
+    detail.append(", exact-model miss ").append(fmt(s.terminal_miss, "%.1e"));
+    rows.push_back({"roll/yaw, time-optimal, c = 0.1", method, "(0.087, 0, 0.099, 0)", "-",
+                    solve::to_string(s.summary.status),
+                    s.summary.status == solve::status::optimal ? fmt(s.cost, "%.12f") : "-", detail});
+  };
+  add_ry("exact (switching-time Newton)", roll_yaw_time_optimal(x0, 0.1));
+  add_ry("seed, Appendix I.1 (first order in c)", roll_yaw_time_optimal(x0, 0.1, roll_yaw_model::seed));
+  add_ry("shooting", roll_yaw_time_optimal_shooting(x0, 0.1));
   return rows;
 }
 

@@ -344,30 +344,13 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
   }
   if (!ok) {
     // The generic engine, then the exact durations from its arcs.
-    solve::boundary_data<4> bc;
-    bc.x0 = x0;
-    bc.free_final_time = true;
-    pmp::box_set<2> set{bang_bang};
-    solve::optimal_control_options opt;
-    opt.time_scale = std::max(1e-3, std::sqrt(x0.norm()));
-    bc.tf = opt.time_scale;
-    const auto r = solve::solve_optimal_control(dyn, set, 1.0, solve::fixed_final_state<4>{}, bc, opt);
-    if (r.summary.status == solve::status::optimal) {
-      using system = pmp::extremal_system<roll_yaw_jets, pmp::box_set<2>>;
-      const system sys(dyn, set, 1.0);
-      std::vector<jets_arc> arcs;
-      for (const auto& seg : r.solution.flow.segments) {
-        const auto& tr = seg.trajectory;
-        const double mid = 0.5 * (tr.t_begin() + tr.t_end());
-        arcs.push_back({tr.t_end() - tr.t_begin(), sys.control(seg.mode, mid, tr.state(mid))});
-      }
-      ok = exact_from_guess(dyn, x0, compress(arcs), s);
-    }
-    s.summary.iterations += r.summary.iterations;
+    const auto engine = roll_yaw_time_optimal_shooting(x0, c);
+    s.summary.iterations += engine.summary.iterations;
+    if (engine.summary.status == solve::status::optimal) ok = exact_from_guess(dyn, x0, engine.arcs, s);
     if (!ok) {
       s.summary.status = solve::status::not_converged;
       s.summary.reason = "no certified time-optimal control found (switching-time Newton on every mode of "
-                         "Table 1.2 and the generic engine: " + r.summary.reason + ")";
+                         "Table 1.2 and the generic engine: " + engine.summary.reason + ")";
       return finish();
     }
   }
@@ -422,6 +405,40 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
   s.summary.reason = "seed model: Appendix I.1, eqs. (I.1)-(I.6), first order in c (mode " + exact_mode +
                      " from the exact solution); terminal_miss is the exact-model miss of this control";
   return finish();
+}
+
+roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c) {
+  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
+  require_in_range("attitude", "c", c, 0.0, 10.0);
+  const roll_yaw_jets dyn{c};
+  roll_yaw_solution s;
+  if (x0.isZero()) {
+    s.summary.status = solve::status::optimal;
+    s.summary.reason = "already at rest: no control";
+    s.mode = "rest";
+    return s;
+  }
+  solve::boundary_data<4> bc;
+  bc.x0 = x0;
+  bc.free_final_time = true;
+  const pmp::box_set<2> set{bang_bang};
+  solve::optimal_control_options opt;
+  opt.time_scale = std::max(1e-3, std::sqrt(x0.norm()));
+  bc.tf = opt.time_scale;
+  const auto r = solve::solve_optimal_control(dyn, set, 1.0, solve::fixed_final_state<4>{}, bc, opt);
+  s.summary = r.summary;
+  if (r.summary.status != solve::status::optimal) return s;
+  using system = pmp::extremal_system<roll_yaw_jets, pmp::box_set<2>>;
+  const system sys(dyn, set, 1.0);
+  for (const auto& seg : r.solution.flow.segments) {
+    const auto& tr = seg.trajectory;
+    const double mid = 0.5 * (tr.t_begin() + tr.t_end());
+    s.arcs.push_back({tr.t_end() - tr.t_begin(), sys.control(seg.mode, mid, tr.state(mid))});
+  }
+  s.arcs = compress(s.arcs);
+  s.costate0 = r.unknowns.head(4);
+  fill_figures(s, dyn, x0);
+  return s;
 }
 
 Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const std::array<double, 4>& tau,

@@ -21,10 +21,11 @@ io::report solve_problem(const io::json& doc) {
 
 std::vector<demo_section> run_demo() {
   std::vector<demo_section> out;
-  demo_section att{"Attitude: reaction-jet pitch axis (seed 000, sections 1.5a and 1.6a)",
-                   "x5'' = u3, |u3| <= 1, normalised time. Closed forms beside the generic "
-                   "indirect-shooting engine (linear guess, homotopy, switching events); the last "
-                   "row asks for a settling time below the minimum.",
+  demo_section att{"Attitude: reaction jets (seed 000, sections 1.5 and 1.6)",
+                   "Pitch x5'' = u3 (eq. 1.10) and roll/yaw coupled through c (eq. 1.9), |u| <= 1, "
+                   "normalised time. Closed forms and the exact switching-time solver beside the "
+                   "generic indirect-shooting engine (linear guess, homotopy, switching events) and "
+                   "the seed's first-order theory; one row asks for a settling time below the minimum.",
                    {{"problem", "method", "x0", "T", "status", "cost", "structure"}}};
   for (auto& row : attitude::demo_rows()) att.table.push_back(std::move(row));
   out.push_back(std::move(att));

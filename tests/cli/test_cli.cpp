@@ -105,6 +105,28 @@ TEST(Cli, DemoWritesTheReport) {
   fs::remove_all(dir);
 }
 
+TEST(Cli, RollYawExampleGivesTheTable12Mode) {
+  const auto r = run("solve " + example("roll_yaw_time.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mode"], "I.2");
+  EXPECT_LE(j["pmp_checks"]["max_condition_violation"].get<double>(), 1e-10);
+  EXPECT_LE(j["terminal_miss"].get<double>(), 1e-12);
+  EXPECT_EQ(j["switch_times"]["u1"].size() + j["switch_times"]["u2"].size(), 3u);
+  // Wrong length for these axes, and keys that do not apply, are named.
+  const auto bad = run("solve " + example("roll_yaw_time.yaml") + " --set x0=[0.1,0.2] --json");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(bad.out)["field"], "x0");
+  EXPECT_EQ(run("solve " + example("pitch_time.yaml") + " --set c=0.1 --json").code, 2);
+}
+
+TEST(Cli, EveryAttitudeExampleSolves) {
+  for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/attitude")) {
+    const auto r = run("solve " + e.path().string() + " --json");
+    EXPECT_EQ(r.code, 0) << e.path() << ": " << r.out;
+  }
+}
+
 TEST(Cli, HelpAndVersion) {
   EXPECT_EQ(run("--help").code, 0);
   const auto v = run("--version");

@@ -85,6 +85,10 @@ std::string time_optimal_mode_label(const std::vector<jets_arc>& arcs);
 roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c,
                                         roll_yaw_model model = roll_yaw_model::exact);
 
+// The same problem by the generic PMP engine alone (linear guess, homotopy, event-driven
+// shooting), with the engine's own evidence: the independent check of the exact path.
+roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c);
+
 // The initial state of Appendix I.1 (first order in c) for a mode and its intervals tau1..tau4:
 // eqs. (I.1)-(I.3) for Modes I.1-I.3, transformed by eqs. (I.4)-(I.6) for Modes II-IV.
 Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const std::array<double, 4>& tau,
