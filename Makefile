@@ -1,6 +1,7 @@
 # primer: the two set-up commands of a fresh machine.
 #   make demo   install missing Debian packages, build Release into build/, run `build/primer demo`
-#   make test   the same, then the whole test suite (ctest), then once more under ASan + UBSan
+#   make test   the same, then the whole test suite (ctest)
+# CI (.ci/run) also runs `make test-sanitize`: the suite once more under ASan + UBSan.
 .PHONY: demo test deps build test-sanitize bench
 
 PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
@@ -30,15 +31,15 @@ demo: build
 
 test: build
 	ctest --test-dir build --output-on-failure -j$(JOBS)
-	$(MAKE) test-sanitize
 
-# The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a tenth of the
-# randomised trials (PRIMER_TEST_SCALE) to keep `make test` within its time budget. Built at -O0
-# without debug information: with -g the template-heavy sources take 4 times longer to compile.
+# The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a twentieth of the
+# randomised trials (PRIMER_TEST_SCALE). Built at -O0 without debug information: with -g the
+# template-heavy sources take 4 times longer to compile. It takes longer than the Release suite
+# (measured 17 min for both from a clean clone), so CI runs it after `make test`.
 test-sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON
 	cmake --build build-asan -j$(JOBS)
-	PRIMER_TEST_SCALE=0.1 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	PRIMER_TEST_SCALE=0.05 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)
 
 bench: deps

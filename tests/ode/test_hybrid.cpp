@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "support/tolerance.hpp"
 
@@ -100,6 +101,18 @@ TEST(Hybrid, SlidingModeIsStoppedWithAReason) {
   EXPECT_LT(out.t, 50.0);
   EXPECT_TRUE(near(out.x(0) + sys.k * out.x(1), 0.0, 0.0, 1e-10));
   EXPECT_LT(std::abs(out.x(1)), sys.k);
+}
+
+// Regression: the dense output of kept segments called the system by reference after the
+// caller's system had gone (the demo's roll/yaw row read freed memory under AddressSanitizer).
+TEST(Hybrid, KeptTrajectoryOutlivesTheSystem) {
+  auto sys = std::make_unique<relay>();
+  ode::hybrid_options opt;
+  opt.ode.rtol = opt.ode.atol = 1e-13;
+  opt.keep_trajectory = true;
+  const auto out = ode::propagate(*sys, 0, 0.0, vec<2>(1.0, 0.0), 2.0, opt);
+  sys.reset();
+  EXPECT_TRUE(near(out.state(0.5)(0), 1 - 0.125, 0.0, 1e-12));
 }
 
 // Regression: x' = 1 integrates exactly, so the integrator takes the whole span in one step, and

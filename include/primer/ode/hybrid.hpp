@@ -85,9 +85,11 @@ struct hybrid_outcome {
 };
 
 namespace detail {
+// The right-hand side of one mode. It holds its own copy of the system, because the dense output
+// of a kept segment calls it after propagate() has returned.
 template <class Sys>
 auto mode_rhs(const Sys& sys, int mode) {
-  return [&sys, mode](const auto& t, const auto& x) { return sys.rhs(mode, t, x); };
+  return [sys, mode](const auto& t, const auto& x) { return sys.rhs(mode, t, x); };
 }
 }  // namespace detail
 
