@@ -6,3 +6,8 @@ foreach(src ${bench_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE primer::primer benchmark::benchmark benchmark::benchmark_main)
 endforeach()
+# The roll/yaw benchmark times the tests' independent LP (GLPK) beside the exact solvers.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+target_include_directories(bench_roll_yaw PRIVATE ${PROJECT_SOURCE_DIR}/tests ${GLPK_INCLUDE_DIR})
+target_link_libraries(bench_roll_yaw PRIVATE ${GLPK_LIBRARY})

@@ -112,20 +112,27 @@ io::table roll_yaw_trajectory(double c, const Eigen::Vector4d& x0, const std::ve
   return t;
 }
 
-io::report roll_yaw_report(const std::string& meth, const std::string& model, const std::vector<double>& x0v,
-                           double c) {
+io::report roll_yaw_report(const std::string& crit, const std::string& meth, const std::string& model,
+                           const std::vector<double>& x0v, double c, double T) {
   const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
-  const roll_yaw_solution s =
-      meth == "shooting" ? roll_yaw_time_optimal_shooting(x0, c)
-                         : roll_yaw_time_optimal(x0, c, model == "seed" ? roll_yaw_model::seed : roll_yaw_model::exact);
+  const roll_yaw_model m = model == "seed" ? roll_yaw_model::seed : roll_yaw_model::exact;
+  const bool fuel = crit == "fuel";
+  const roll_yaw_solution s = fuel ? (meth == "shooting" ? roll_yaw_fuel_optimal_shooting(x0, c, T)
+                                                         : roll_yaw_fuel_optimal(x0, c, T, m))
+                                   : (meth == "shooting" ? roll_yaw_time_optimal_shooting(x0, c)
+                                                         : roll_yaw_time_optimal(x0, c, m));
   io::report r;
   r.problem = "attitude";
   r.summary = s.summary;
   const bool solved = s.summary.status == solve::status::optimal;
   r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
   warn_large_angles(r, x0v, {0, 2}, {"x1", "x3"});
-  r.fields = {{"actuator", "jets"}, {"axes", "roll_yaw"}, {"criterion", "time"}, {"method", meth},
-              {"model", model},     {"c", c},             {"x0", x0v},         {"units", units}};
+  r.fields = {{"actuator", "jets"}, {"axes", "roll_yaw"}, {"criterion", crit}, {"method", meth},
+              {"model", model},     {"c", c},             {"x0", x0v},       {"units", units}};
+  if (fuel) {
+    r.fields["T"] = T;
+    if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
+  }
   if (!solved) return r;
   io::json arcs = io::json::array();
   for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
@@ -136,6 +143,11 @@ io::report roll_yaw_report(const std::string& meth, const std::string& model, co
   r.fields["arcs"] = arcs;
   r.fields["terminal_miss"] = s.terminal_miss;
   pmp_checks(r, s.terminal_miss);
+  r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
+  if (fuel && meth != "shooting" && model == "exact") {
+    r.fields["pmp_checks"]["duality_gap"] = s.duality_gap;
+    r.fields["singular"] = s.singular;
+  }
   r.tables.push_back(roll_yaw_trajectory(c, x0, s.arcs));
   return r;
 }
@@ -162,8 +174,6 @@ io::report solve_file(const io::json& doc) {
   double c = 0.0;
   if (axes == "roll_yaw") {
     c = keys.number("c", 0.0, 10.0, 0.1);
-    if (crit != "time")
-      throw_input_error("attitude", "criterion", "time for axes: roll_yaw in this version", "'" + crit + "'");
     if (meth == "shooting" && model == "seed")
       throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   } else if (keys.has("c")) {
@@ -172,7 +182,7 @@ io::report solve_file(const io::json& doc) {
   }
   keys.finish(accepted_keys);
   // The pitch closed forms of the seed are exact: model seed and exact coincide there.
-  return axes == "pitch" ? pitch_report(crit, meth, x0, T) : roll_yaw_report(meth, model, x0, c);
+  return axes == "pitch" ? pitch_report(crit, meth, x0, T) : roll_yaw_report(crit, meth, model, x0, c, T);
 }
 
 std::vector<std::vector<std::string>> demo_rows() {
@@ -212,6 +222,16 @@ std::vector<std::vector<std::string>> demo_rows() {
   add_ry("exact (switching-time Newton)", roll_yaw_time_optimal(x0, 0.1));
   add_ry("seed, Appendix I.1 (first order in c)", roll_yaw_time_optimal(x0, 0.1, roll_yaw_model::seed));
   add_ry("shooting", roll_yaw_time_optimal_shooting(x0, 0.1));
+  // Fuel, the initial angles of Fig. 1.14, T = 1.
+  const Eigen::Vector4d x14(0.103, 0.0, 0.100, 0.0);
+  auto add_fuel = [&](const char* method, const roll_yaw_solution& s) {
+    add_ry(method, s);
+    rows.back()[0] = "roll/yaw, fuel-optimal, c = 0.1";
+    rows.back()[2] = "(0.103, 0, 0.100, 0)";
+    rows.back()[3] = "1";
+  };
+  add_fuel("exact (costate Newton, dual-certified)", roll_yaw_fuel_optimal(x14, 0.1, 1.0));
+  add_fuel("seed, Appendix I.2 (first order in c)", roll_yaw_fuel_optimal(x14, 0.1, 1.0, roll_yaw_model::seed));
   return rows;
 }
 

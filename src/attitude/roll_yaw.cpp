@@ -74,6 +74,39 @@ bool three_arcs(double x, double v, double T, double a, std::array<double, 3>& d
   return d[0] >= -1e-15 && d[1] >= -1e-15 && d[2] >= -1e-15;
 }
 
+// The label of the table row that the arc sequence is, or is with some intervals of zero length
+// (then every such row, joined by '/'); "" if none.
+template <class Modes>
+std::string label_in_table(const std::vector<jets_arc>& arcs, const Modes& modes) {
+  const auto seq = compress(arcs);
+  std::string partial;
+  for (const auto& m : modes) {
+    const int K = static_cast<int>(m.u.size());
+    std::vector<jets_arc> row;
+    for (const auto& uu : m.u) row.push_back({1.0, Eigen::Vector2d(uu[0], uu[1])});
+    if (static_cast<int>(seq.size()) == K) {
+      bool same = true;
+      for (int j = 0; j < K; ++j) same = same && seq[j].u == row[j].u;
+      if (same) return m.label;
+      continue;
+    }
+    for (int mask = 1; mask < (1 << K); ++mask) {
+      std::vector<jets_arc> kept;
+      for (int j = 0; j < K; ++j)
+        if (!(mask & (1 << j))) kept.push_back(row[j]);
+      kept = compress(kept);
+      if (kept.size() != seq.size()) continue;
+      bool same = true;
+      for (std::size_t j = 0; j < kept.size(); ++j) same = same && kept[j].u == seq[j].u;
+      if (same) {
+        partial += (partial.empty() ? "" : "/") + std::string(m.label);
+        break;
+      }
+    }
+  }
+  return partial;
+}
+
 // Per-channel arcs (duration, u) merged into joint arcs.
 std::vector<jets_arc> merge(const std::array<std::vector<std::pair<double, double>>, 2>& channel) {
   std::vector<jets_arc> out;
@@ -138,7 +171,7 @@ Eigen::Matrix<S, 4, 1> rotate_quadrant(int quadrant, const Eigen::Matrix<S, 4, 1
   }
 }
 
-bool parse_mode(const std::string& mode, int& quadrant, int& sub) {
+bool parse_mode(const std::string& mode, int& quadrant, int& sub, int subs = 3) {
   static const char* names[] = {"I", "II", "III", "IV"};
   const auto dot = mode.find('.');
   if (dot == std::string::npos) return false;
@@ -147,7 +180,7 @@ bool parse_mode(const std::string& mode, int& quadrant, int& sub) {
   for (int k = 0; k < 4; ++k)
     if (q == names[k]) quadrant = k + 1;
   sub = std::atoi(mode.c_str() + dot + 1);
-  return quadrant > 0 && sub >= 1 && sub <= 3;
+  return quadrant > 0 && sub >= 1 && sub <= subs;
 }
 
 template <class S>
@@ -166,20 +199,93 @@ std::vector<double> durations_of(const std::vector<jets_arc>& arcs) {
   return d;
 }
 
-void fill_figures(roll_yaw_solution& s, const roll_yaw_jets& model, const Eigen::Vector4d& x0) {
+void fill_figures(roll_yaw_solution& s, const roll_yaw_jets& model, const Eigen::Vector4d& x0,
+                  bool fuel_problem = false) {
   s.settling_time = 0.0;
   s.fuel = 0.0;
   for (const auto& a : s.arcs) {
     s.settling_time += a.duration;
     s.fuel += a.duration * (std::abs(a.u(0)) + std::abs(a.u(1)));
   }
-  s.cost = s.settling_time;
+  s.cost = fuel_problem ? s.fuel : s.settling_time;
   for (int i = 0; i < 2; ++i) s.switch_times[i] = channel_switches(s.arcs, i);
   s.terminal_miss = solve::flow_arcs(model, x0, controls_of(s.arcs), durations_of(s.arcs)).norm();
-  s.mode = time_optimal_mode_label(s.arcs);
+  s.mode = fuel_problem ? fuel_optimal_mode_label(s.arcs) : time_optimal_mode_label(s.arcs);
 }
 
 const std::array<pmp::scalar_law, 2> bang_bang = {pmp::scalar_law(-1, 1, 0, 0), pmp::scalar_law(-1, 1, 0, 0)};
+
+roll_yaw_solution& at_rest(roll_yaw_solution& s) {
+  s.summary.status = solve::status::optimal;
+  s.summary.reason = "already at rest: no control";
+  s.mode = "rest";
+  return s;
+}
+
+// Throws primer::input_error naming the field for a non-finite x0, c outside [0, 10] or T <= 0.
+void validate(const Eigen::Vector4d& x0, double c, std::optional<double> T = std::nullopt) {
+  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
+  require_in_range("attitude", "c", c, 0.0, 10.0);
+  if (!T) return;
+  require_finite("attitude", "T", *T);
+  if (!(*T > 0.0)) throw_input_error("attitude", "T", "> 0", format_number(*T));
+}
+
+// Newton on the K intervals of a seed relation x0 = rel(tau) (with sum tau = T when `total`), from
+// the exact solution's intervals; the Jacobian by forward AD. Returns the residual norm.
+template <int K, class Relation>
+double solve_seed_intervals(const Relation& rel, const Eigen::Vector4d& x0, std::optional<double> total,
+                            std::array<double, K>& tau, int& it) {
+  using ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, K, 1>>;
+  constexpr int rows = 4 + (K > 4 ? 1 : 0);
+  const double scale = 1 + x0.norm() + total.value_or(0.0);
+  double res = 0.0;
+  for (it = 0; it < 50; ++it) {
+    std::array<ad, K> ta;
+    for (int j = 0; j < K; ++j) ta[j] = ad(tau[j], K, j);
+    const auto xa = rel(ta);
+    Eigen::Matrix<double, rows, 1> F;
+    Eigen::Matrix<double, rows, K> J;
+    for (int i = 0; i < 4; ++i) {
+      F(i) = xa(i).value() - x0(i);
+      J.row(i) = xa(i).derivatives().transpose();
+    }
+    if constexpr (rows > 4) {
+      F(4) = -*total;
+      for (double t : tau) F(4) += t;
+      J.row(4).setOnes();
+    }
+    res = F.norm();
+    if (res <= 1e-14 * scale) break;
+    const Eigen::Matrix<double, K, 1> step = J.colPivHouseholderQr().solve(-F);
+    for (int j = 0; j < K; ++j) tau[j] += step(j);
+  }
+  for (double t : tau)
+    if (t < 0.0) return std::numeric_limits<double>::infinity();
+  return res / scale;
+}
+
+// A solution of the generic engine (solve/optimal_control.hpp) as roll/yaw arcs.
+roll_yaw_solution engine_solution(const roll_yaw_jets& dyn, const std::array<pmp::scalar_law, 2>& laws,
+                                  double time_weight, const solve::boundary_data<4>& bc,
+                                  const solve::optimal_control_options& opt, bool fuel_problem) {
+  roll_yaw_solution s;
+  const pmp::box_set<2> set{laws};
+  const auto r = solve::solve_optimal_control(dyn, set, time_weight, solve::fixed_final_state<4>{}, bc, opt);
+  s.summary = r.summary;
+  if (r.summary.status != solve::status::optimal) return s;
+  using system = pmp::extremal_system<roll_yaw_jets, pmp::box_set<2>>;
+  const system sys(dyn, set, time_weight);
+  for (const auto& seg : r.solution.flow.segments) {
+    const auto& tr = seg.trajectory;
+    const double mid = 0.5 * (tr.t_begin() + tr.t_end());
+    s.arcs.push_back({tr.t_end() - tr.t_begin(), sys.control(seg.mode, mid, tr.state(mid))});
+  }
+  s.arcs = compress(s.arcs);
+  s.costate0 = r.unknowns.head(4);
+  fill_figures(s, dyn, bc.x0, fuel_problem);
+  return s;
+}
 
 // Exact durations from a guess of the arcs, then the certificate. Returns true when certified.
 bool exact_from_guess(const roll_yaw_jets& model, const Eigen::Vector4d& x0,
@@ -195,6 +301,215 @@ bool exact_from_guess(const roll_yaw_jets& model, const Eigen::Vector4d& x0,
   out.arcs = compress(arcs);
   out.costate0 = cert.p0;
   out.summary.residual_norm = r.miss;
+  out.summary.hamiltonian_drift = cert.hamiltonian_drift;
+  out.summary.max_condition_violation = cert.max_condition_violation;
+  out.summary.switching_residual = cert.switching_residual;
+  return true;
+}
+
+
+// Appendix I.2 for Modes I.1-I.4 (eqs. I.7-I.10), templated for AD in the intervals.
+template <class S>
+Eigen::Matrix<S, 4, 1> seed_fuel_mode_one(int sub, const std::array<S, 5>& t, double c) {
+  const S T = t[0] + t[1] + t[2] + t[3] + t[4];
+  const S a = t[0], ab = t[0] + t[1], abc = t[0] + t[1] + t[2], e = T - t[4];
+  auto sq = [](const S& v) { return v * v; };
+  auto cube = [](const S& v) { return v * v * v; };
+  const S T2 = T * T, T3 = T2 * T;
+  Eigen::Matrix<S, 4, 1> x;
+  switch (sub) {
+    case 1:  // eq. (I.7)
+      x(0) = 0.5 * (T2 - sq(ab) - sq(abc)) - c / 6 * (T3 - cube(a) - cube(e));
+      x(1) = ab - t[3] - t[4] + c / 2 * (T2 - sq(a) - sq(e));
+      x(2) = 0.5 * (T2 - sq(a) - sq(e)) + c / 6 * (T3 - cube(ab) - cube(abc));
+      x(3) = a - t[4] - c / 2 * (T2 - sq(ab) - sq(abc));
+      break;
+    case 2:  // eq. (I.8)
+      x(0) = 0.5 * (T2 - sq(a) - sq(abc)) - c / 6 * (T3 - cube(ab) - cube(e));
+      x(1) = a - t[3] - t[4] + c / 2 * (T2 - sq(ab) - sq(e));
+      x(2) = 0.5 * (T2 - sq(ab) - sq(e)) + c / 6 * (T3 - cube(a) - cube(abc));
+      x(3) = ab - t[4] - c / 2 * (T2 - sq(a) - sq(abc));
+      break;
+    case 3:  // eq. (I.9)
+      x(0) = 0.5 * (T2 - sq(a) - sq(e)) - c / 6 * (T3 - cube(ab) - cube(abc));
+      x(1) = a - t[4] + c / 2 * (T2 - sq(ab) - sq(abc));
+      x(2) = 0.5 * (T2 - sq(ab) - sq(abc)) + c / 6 * (T3 - cube(a) - cube(e));
+      x(3) = ab - t[3] - t[4] - c / 2 * (T2 - sq(a) - sq(e));
+      break;
+    default:  // eq. (I.10)
+      x(0) = 0.5 * (T2 + sq(a) - sq(e)) - c / 6 * (T3 - cube(ab) - cube(abc));
+      x(1) = -a - t[4] + c / 2 * (T2 - sq(ab) - sq(abc));
+      x(2) = 0.5 * (T2 - sq(ab) - sq(abc)) + c / 6 * (T3 + cube(a) - cube(e));
+      x(3) = ab - t[3] - t[4] - c / 2 * (T2 + sq(a) - sq(e));
+      break;
+  }
+  return x;
+}
+
+const std::array<pmp::scalar_law, 2> on_off = {pmp::scalar_law(-1, 1, 1, 0), pmp::scalar_law(-1, 1, 1, 0)};
+
+// Grid cells for the extrema of p2, p4 on [0, T]: they are sinusoids of angular frequency c
+// (eq. 1.16), whose extrema lie pi / c apart, so cells shorter than that hold at most one.
+int costate_cells(double c, double T) { return 4 + 2 * static_cast<int>(std::ceil(c * T / M_PI)); }
+
+// The switching function of one axis alone (c = 0, linear in tau: sigma = alpha + beta tau) from
+// its fuel-optimal arcs: it equals u_before + u_after (+-1) at each switch of the on-off law.
+Eigen::Vector2d axis_switching_line(const pitch_solution& s, double T) {
+  // The singular optimum (modes I.s, II.s) holds the costate at the level of its one burn.
+  if (s.mode.size() > 2 && s.mode.substr(s.mode.size() - 2) == ".s") {
+    for (const auto& a : s.arcs)
+      if (a.u != 0.0) return {a.u, 0.0};
+  }
+  std::vector<std::pair<double, double>> pts;  // (tau, sigma)
+  double t = 0.0;
+  for (std::size_t j = 0; j + 1 < s.arcs.size(); ++j) {
+    t += s.arcs[j].duration;
+    const double ua = s.arcs[j].u, ub = s.arcs[j + 1].u;
+    if (ua != ub) pts.push_back({t, ua + ub});
+  }
+  if (pts.size() == 1) {
+    // One switch: the other boundary is crossed at an end (its interval has vanished).
+    const double ua = s.arcs.front().u, ub = s.arcs.back().u, d = ub > ua ? 1.0 : -1.0;
+    if (ua == 0.0) pts.insert(pts.begin(), {0.0, pts[0].second - 2 * d});
+    else pts.push_back({T, pts[0].second + 2 * d});
+  }
+  if (pts.size() < 2) return Eigen::Vector2d(pts.empty() ? 0.0 : pts[0].second, 0.0);
+  const double beta = (pts[1].second - pts[0].second) / (pts[1].first - pts[0].first);
+  return {pts[0].second - beta * pts[0].first, beta};
+}
+
+// Integrals of the rate v over [0, T] along piecewise-constant arcs: int v and int tau v.
+Eigen::Vector2d rate_moments(double v, const std::vector<control_arc>& arcs) {
+  double I0 = 0.0, I1 = 0.0, t0 = 0.0;
+  for (const auto& a : arcs) {
+    const double d = a.duration, u = a.u;
+    I0 += v * d + 0.5 * u * d * d;
+    I1 += t0 * v * d + 0.5 * t0 * u * d * d + 0.5 * v * d * d + u * d * d * d / 3.0;
+    v += u * d;
+    t0 += d;
+  }
+  return {I0, I1};
+}
+
+// The initial costate of the decoupled problem: each axis a pitch fuel problem (eqs. 1.30-1.34,
+// general x6), started from the state that, with the other axis' coupling force c x4 (roll) or
+// -c x2 (yaw) of the previous pass treated as known, reaches the same end (x_e = x - int tau f,
+// v_e = v + int f). At c = 0 this is the exact costate (p2 = p2(0) - p1 tau, p4 = p4(0) - p3 tau).
+// An axis that alone cannot settle in T (the coupling can make it possible) takes the costate of
+// its own slightly longer manoeuvre.
+pitch_solution axis_fuel_guess(double x, double v, double T) {
+  const double Tmin = pitch_min_settling_time(x, v);
+  return pitch_fuel_optimal(x, v, std::max(T, 1.02 * Tmin));
+}
+
+Eigen::Vector4d decoupled_fuel_costate(const Eigen::Vector4d& x0, double c, double T, int passes) {
+  std::array<pitch_solution, 2> axis{axis_fuel_guess(x0(0), x0(1), T), axis_fuel_guess(x0(2), x0(3), T)};
+  for (int pass = 0; pass < passes; ++pass) {
+    const Eigen::Vector2d yaw = rate_moments(x0(3), axis[1].arcs), roll = rate_moments(x0(1), axis[0].arcs);
+    const auto r = axis_fuel_guess(x0(0) - c * yaw(1), x0(1) + c * yaw(0), T);
+    const auto w = axis_fuel_guess(x0(2) + c * roll(1), x0(3) - c * roll(0), T);
+    if (r.summary.status == solve::status::optimal) axis[0] = r;
+    if (w.summary.status == solve::status::optimal) axis[1] = w;
+  }
+  const Eigen::Vector2d l1 = axis_switching_line(axis[0], T), l2 = axis_switching_line(axis[1], T);
+  return {-l1(1), l1(0), -l2(1), l2(0)};
+}
+
+// The arcs of a costate, as jets arcs.
+std::vector<jets_arc> arcs_of_costate(const roll_yaw_jets& model, const Eigen::Vector4d& p0, double T) {
+  const auto a = solve::arcs_from_costate(model, p0, T, on_off, costate_cells(model.c, T));
+  std::vector<jets_arc> out;
+  for (std::size_t j = 0; j < a.u.size(); ++j) out.push_back({a.tau[j], a.u[j]});
+  return out;
+}
+
+// Certifies the fuel-optimal arcs of p0 for x0: the switching conditions and the maximum condition
+// with this p0 (the terminal miss and the duality gap are checked by the caller).
+bool certify_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, const Eigen::Vector4d& p0, double T,
+                  roll_yaw_solution& out) {
+  const auto arcs = compress(arcs_of_costate(model, p0, T));
+  const auto u = controls_of(arcs);
+  const auto tau = durations_of(arcs);
+  const auto cert = solve::certify_arcs(model, x0, u, tau, on_off, 0.0, false, 24, p0);
+  const double tol = 1e-10 * std::max(1.0, p0.norm());
+  if (!cert.determined || cert.max_condition_violation > tol || cert.switching_residual > tol) return false;
+  out.arcs = arcs;
+  out.costate0 = cert.p0;
+  out.summary.hamiltonian_drift = cert.hamiltonian_drift;
+  out.summary.max_condition_violation = cert.max_condition_violation;
+  out.summary.switching_residual = cert.switching_residual;
+  return true;
+}
+
+// The singular fuel optimum: p2 = s1, p4 = s2 throughout (s_i = -sgn b_i, b1 = x2 - c x3,
+// b2 = x4 + c x1), so the costate is stationary on the circle of eq. (1.16): p1 = c s2,
+// p3 = -c s1. Every one-signed control u_i in s_i [0, 1] that reaches the origin is optimal with
+// fuel |b1| + |b2|; the canonical one coasts, burns channel i for |b_i| (which brings b_i to 0)
+// from a_i, and coasts again. Newton on (a1, a2) puts the angles at 0 at T. Returns false when no
+// such pair exists in [0, T - |b_i|].
+bool singular_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, double T, roll_yaw_solution& out) {
+  const double c = model.c;
+  const Eigen::Vector2d b(x0(1) - c * x0(2), x0(3) + c * x0(0));
+  const Eigen::Vector2d sgn(b(0) > 0 ? -1.0 : 1.0, b(1) > 0 ? -1.0 : 1.0);
+  const Eigen::Vector2d d = b.cwiseAbs();
+  if (d(0) > T || d(1) > T) return false;
+  auto arcs_for = [&](const Eigen::Vector2d& a) {
+    std::array<std::vector<std::pair<double, double>>, 2> ch;
+    for (int i = 0; i < 2; ++i) ch[i] = {{a(i), 0.0}, {d(i), sgn(i)}, {T - a(i) - d(i), 0.0}};
+    return merge(ch);
+  };
+  auto angles = [&](const Eigen::Vector2d& a) {
+    const auto arcs = arcs_for(a);
+    const Eigen::Vector4d xT = solve::flow_arcs(model, x0, controls_of(arcs), durations_of(arcs));
+    return Eigen::Vector2d(xT(0), xT(2));
+  };
+  // Start where each axis alone (c = 0) would brake: on the time-optimal switching curve.
+  Eigen::Vector2d a;
+  for (int i = 0; i < 2; ++i) {
+    const auto axis = pitch_fuel_optimal(x0(2 * i), x0(2 * i + 1), T);
+    a(i) = axis.arcs.size() > 1 && axis.arcs.front().u == 0.0 ? axis.arcs.front().duration : 0.5 * (T - d(i));
+    a(i) = std::clamp(a(i), 0.0, T - d(i));
+  }
+  Eigen::Vector2d F = angles(a);
+  const double scale = 1.0 + x0.norm();
+  for (int it = 0; it < 30 && F.norm() > 1e-14 * scale; ++it) {
+    // d x(T) / d a_i: the burn starts later and ends later.
+    Eigen::Matrix2d J;
+    for (int i = 0; i < 2; ++i) {
+      Eigen::Vector2d kick = Eigen::Vector2d::Zero();
+      kick(i) = sgn(i);
+      const Eigen::Vector4d bk = model.input() * kick;
+      const Eigen::Vector4d col = model.flow(T - a(i) - d(i), bk, Eigen::Vector2d::Zero()) -
+                                  model.flow(T - a(i), bk, Eigen::Vector2d::Zero());
+      J.col(i) << col(0), col(2);
+    }
+    const Eigen::Vector2d step = J.colPivHouseholderQr().solve(-F);
+    if (!step.allFinite()) return false;
+    double lambda = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 30 && !accepted; ++k, lambda *= 0.5) {
+      Eigen::Vector2d trial = a + lambda * step;
+      for (int i = 0; i < 2; ++i) trial(i) = std::clamp(trial(i), 0.0, T - d(i));
+      const Eigen::Vector2d Ft = angles(trial);
+      if (Ft.norm() < F.norm()) {
+        a = trial;
+        F = Ft;
+        accepted = true;
+      }
+    }
+    out.summary.iterations += 1;
+    if (!accepted) break;
+  }
+  if (F.norm() > 1e-12 * scale) return false;
+  const Eigen::Vector4d p0(c * sgn(1), sgn(0), -c * sgn(0), sgn(1));
+  const auto arcs = arcs_for(a);
+  const auto cert = solve::certify_arcs(model, x0, controls_of(arcs), durations_of(arcs), on_off, 0.0, false, 24,
+                                        std::optional<Eigen::Vector4d>(p0));
+  if (cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10) return false;
+  out.arcs = arcs;
+  out.costate0 = p0;
+  out.singular = true;
+  out.summary.residual_norm = F.norm();
   out.summary.hamiltonian_drift = cert.hamiltonian_drift;
   out.summary.max_condition_violation = cert.max_condition_violation;
   out.summary.switching_residual = cert.switching_residual;
@@ -237,33 +552,7 @@ const std::array<table_mode, 12>& time_optimal_modes() {
 }
 
 std::string time_optimal_mode_label(const std::vector<jets_arc>& arcs) {
-  const auto seq = compress(arcs);
-  std::string exact, partial;
-  for (const auto& m : time_optimal_modes()) {
-    // Is seq the table row with some intervals removed (and neighbours merged)?
-    std::vector<jets_arc> row;
-    for (const auto& uu : m.u) row.push_back({1.0, Eigen::Vector2d(uu[0], uu[1])});
-    if (seq.size() == 4) {
-      bool same = true;
-      for (int j = 0; j < 4; ++j) same = same && seq[j].u == row[j].u;
-      if (same) return m.label;
-      continue;
-    }
-    for (int mask = 1; mask < 16; ++mask) {
-      std::vector<jets_arc> kept;
-      for (int j = 0; j < 4; ++j)
-        if (!(mask & (1 << j))) kept.push_back(row[j]);
-      kept = compress(kept);
-      if (kept.size() != seq.size()) continue;
-      bool same = true;
-      for (std::size_t j = 0; j < kept.size(); ++j) same = same && kept[j].u == seq[j].u;
-      if (same) {
-        partial += (partial.empty() ? "" : "/") + std::string(m.label);
-        break;
-      }
-    }
-  }
-  return partial;
+  return label_in_table(arcs, time_optimal_modes());
 }
 
 std::vector<jets_arc> roll_yaw_decoupled_guess(const Eigen::Vector4d& x0) {
@@ -299,8 +588,7 @@ std::vector<jets_arc> roll_yaw_decoupled_guess(const Eigen::Vector4d& x0) {
 
 roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, roll_yaw_model model) {
   const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
-  require_in_range("attitude", "c", c, 0.0, 10.0);
+  validate(x0, c);
   const roll_yaw_jets dyn{c};
   roll_yaw_solution s;
   auto finish = [&]() -> roll_yaw_solution& {
@@ -308,9 +596,7 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
     return s;
   };
   if (x0.isZero()) {
-    s.summary.status = solve::status::optimal;
-    s.summary.reason = "already at rest: no control";
-    s.mode = "rest";
+    at_rest(s);
     return finish();
   }
 
@@ -368,29 +654,12 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
                        "here has " + std::to_string(s.arcs.size()) + " intervals (mode " + s.mode + ")";
     return finish();
   }
-  using ad = Eigen::AutoDiffScalar<Eigen::Vector4d>;
   std::array<double, 4> tau{};
   for (int j = 0; j < 4; ++j) tau[j] = s.arcs[j].duration;
   int it = 0;
-  double res = 0.0;
-  for (; it < 50; ++it) {
-    std::array<ad, 4> ta;
-    for (int j = 0; j < 4; ++j) ta[j] = ad(tau[j], 4, j);
-    const auto xa = seed_state(quadrant, sub, ta, c);
-    Eigen::Vector4d F;
-    Eigen::Matrix4d J;
-    for (int i = 0; i < 4; ++i) {
-      F(i) = xa(i).value() - x0(i);
-      J.row(i) = xa(i).derivatives().transpose();
-    }
-    res = F.norm();
-    if (res <= 1e-14 * (1 + x0.norm())) break;
-    const Eigen::Vector4d step = J.colPivHouseholderQr().solve(-F);
-    for (int j = 0; j < 4; ++j) tau[j] += step(j);
-  }
-  bool positive = true;
-  for (double t : tau) positive = positive && t >= 0.0;
-  if (res > 1e-12 * (1 + x0.norm()) || !positive) {
+  const double res = solve_seed_intervals<4>([&](const auto& t) { return seed_state(quadrant, sub, t, c); }, x0,
+                                             std::nullopt, tau, it);
+  if (res > 1e-12) {
     s.summary.status = solve::status::not_converged;
     s.summary.reason = "the relations of Appendix I.1 have no non-negative intervals for this x0 in mode " + s.mode;
     return finish();
@@ -408,37 +677,17 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
 }
 
 roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c) {
-  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
-  require_in_range("attitude", "c", c, 0.0, 10.0);
+  validate(x0, c);
   const roll_yaw_jets dyn{c};
   roll_yaw_solution s;
-  if (x0.isZero()) {
-    s.summary.status = solve::status::optimal;
-    s.summary.reason = "already at rest: no control";
-    s.mode = "rest";
-    return s;
-  }
+  if (x0.isZero()) return at_rest(s);
   solve::boundary_data<4> bc;
   bc.x0 = x0;
   bc.free_final_time = true;
-  const pmp::box_set<2> set{bang_bang};
   solve::optimal_control_options opt;
   opt.time_scale = std::max(1e-3, std::sqrt(x0.norm()));
   bc.tf = opt.time_scale;
-  const auto r = solve::solve_optimal_control(dyn, set, 1.0, solve::fixed_final_state<4>{}, bc, opt);
-  s.summary = r.summary;
-  if (r.summary.status != solve::status::optimal) return s;
-  using system = pmp::extremal_system<roll_yaw_jets, pmp::box_set<2>>;
-  const system sys(dyn, set, 1.0);
-  for (const auto& seg : r.solution.flow.segments) {
-    const auto& tr = seg.trajectory;
-    const double mid = 0.5 * (tr.t_begin() + tr.t_end());
-    s.arcs.push_back({tr.t_end() - tr.t_begin(), sys.control(seg.mode, mid, tr.state(mid))});
-  }
-  s.arcs = compress(s.arcs);
-  s.costate0 = r.unknowns.head(4);
-  fill_figures(s, dyn, x0);
-  return s;
+  return engine_solution(dyn, bang_bang, 1.0, bc, opt, false);
 }
 
 Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const std::array<double, 4>& tau,
@@ -447,6 +696,196 @@ Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const s
   if (!parse_mode(mode, quadrant, sub))
     throw_input_error("attitude", "mode", "a Table 1.2 label I.1 ... IV.3", "'" + mode + "'");
   return seed_state(quadrant, sub, tau, c);
+}
+
+const std::array<fuel_table_mode, 16>& fuel_optimal_modes() {
+  // Table 1.4 of seed 000: (u1, u2) during tau1 .. tau5.
+  static const std::array<fuel_table_mode, 16> modes = {{
+      {"I.1", {{{-1, -1}, {-1, 0}, {0, 0}, {1, 0}, {1, 1}}}},
+      {"I.2", {{{-1, -1}, {0, -1}, {0, 0}, {1, 0}, {1, 1}}}},
+      {"I.3", {{{-1, -1}, {0, -1}, {0, 0}, {0, 1}, {1, 1}}}},
+      {"I.4", {{{1, -1}, {0, -1}, {0, 0}, {0, 1}, {1, 1}}}},
+      {"II.1", {{{1, -1}, {0, -1}, {0, 0}, {0, 1}, {-1, 1}}}},
+      {"II.2", {{{1, -1}, {1, 0}, {0, 0}, {0, 1}, {-1, 1}}}},
+      {"II.3", {{{1, -1}, {1, 0}, {0, 0}, {-1, 0}, {-1, 1}}}},
+      {"II.4", {{{1, 1}, {1, 0}, {0, 0}, {-1, 0}, {-1, 1}}}},
+      {"III.1", {{{1, 1}, {1, 0}, {0, 0}, {-1, 0}, {-1, -1}}}},
+      {"III.2", {{{1, 1}, {0, 1}, {0, 0}, {-1, 0}, {-1, -1}}}},
+      {"III.3", {{{1, 1}, {0, 1}, {0, 0}, {0, -1}, {-1, -1}}}},
+      {"III.4", {{{-1, 1}, {0, 1}, {0, 0}, {0, -1}, {-1, -1}}}},
+      {"IV.1", {{{-1, 1}, {0, 1}, {0, 0}, {0, -1}, {1, -1}}}},
+      {"IV.2", {{{-1, 1}, {-1, 0}, {0, 0}, {0, -1}, {1, -1}}}},
+      {"IV.3", {{{-1, 1}, {-1, 0}, {0, 0}, {1, 0}, {1, -1}}}},
+      {"IV.4", {{{-1, -1}, {-1, 0}, {0, 0}, {1, 0}, {1, -1}}}},
+  }};
+  return modes;
+}
+
+std::string fuel_optimal_mode_label(const std::vector<jets_arc>& arcs) {
+  return label_in_table(arcs, fuel_optimal_modes());
+}
+
+roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, double T, roll_yaw_model model) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(x0, c, T);
+  const roll_yaw_jets dyn{c};
+  roll_yaw_solution s;
+  s.settling_time = T;
+  auto finish = [&]() -> roll_yaw_solution& {
+    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  };
+  if (x0.isZero()) {
+    at_rest(s);
+    s.arcs = {{T, Eigen::Vector2d::Zero()}};
+    return finish();
+  }
+  // Feasibility: T must be at least the minimum settling time.
+  const auto fastest = roll_yaw_time_optimal(x0, c);
+  s.summary.iterations = fastest.summary.iterations;
+  if (fastest.summary.status != solve::status::optimal) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "the minimum settling time could not be found: " + fastest.summary.reason;
+    return finish();
+  }
+  s.min_settling_time = fastest.settling_time;
+  if (T < fastest.settling_time * (1.0 - 1e-12)) {
+    s.summary.status = solve::status::infeasible;
+    s.summary.reason = "T = " + format_number(T) + " is below the minimum settling time " +
+                       format_number(fastest.settling_time) + " for this x0 (time-optimal mode " + fastest.mode + ")";
+    return finish();
+  }
+  if (T <= fastest.settling_time * (1.0 + 1e-9)) {
+    // At the minimum time the only admissible control is the time-optimal one.
+    const double Tmin = s.min_settling_time;
+    s = fastest;
+    s.min_settling_time = Tmin;
+    fill_figures(s, dyn, x0, true);
+    s.settling_time = T;
+    s.summary.reason = "T equals the minimum settling time: the fuel-optimal control is the time-optimal one";
+    return finish();
+  }
+
+  // Exact: Newton on p0 from the decoupled guess; then continuation in c from 0; then the engine.
+  bool ok = false;
+  Eigen::Vector4d p0 = decoupled_fuel_costate(x0, c, T, 2);
+  auto attempt = [&](const roll_yaw_jets& m, Eigen::Vector4d& p) {
+    const auto r = solve::shoot_costate(m, x0, T, on_off, p, costate_cells(m.c, T));
+    s.summary.iterations += r.iterations;
+    s.summary.residual_norm = r.miss;
+    return r.converged;
+  };
+  ok = attempt(dyn, p0);
+  std::string path = "Newton on p0 from the decoupled c = 0 solution";
+  if (!ok && c > 0.0) {
+    p0 = decoupled_fuel_costate(x0, 0.0, T, 0);
+    double done = 0.0, step = 0.25;
+    ok = attempt(roll_yaw_jets{0.0}, p0);
+    while (ok && done < 1.0 && step > 1e-4) {
+      const double next = std::min(1.0, done + step);
+      Eigen::Vector4d trial = p0;
+      if (attempt(roll_yaw_jets{next * c}, trial)) {
+        p0 = trial;
+        done = next;
+        step *= 2;
+      } else {
+        step *= 0.5;
+      }
+    }
+    ok = ok && done == 1.0;
+    path = "Newton on p0, continued in c from the decoupled c = 0 solution";
+  }
+  if (ok) ok = certify_fuel(dyn, x0, p0, T, s);
+  if (!ok && singular_fuel(dyn, x0, T, s)) {
+    ok = true;
+    p0 = s.costate0;
+    path = "singular optimum (p2, p4 constant at +-1): one burn per channel of length |x2 - c x3|, "
+           "|x4 + c x1|";
+  }
+  if (!ok) {
+    const auto engine = roll_yaw_fuel_optimal_shooting(x0, c, T);
+    s.summary.iterations += engine.summary.iterations;
+    if (engine.summary.status == solve::status::optimal) {
+      p0 = engine.costate0;
+      ok = attempt(dyn, p0) && certify_fuel(dyn, x0, p0, T, s);
+    }
+    path = "the generic engine, polished by Newton on p0";
+    if (!ok) {
+      s.summary.status = solve::status::not_converged;
+      s.summary.reason = "no certified fuel-optimal control found (Newton on p0 from the decoupled solution, "
+                         "continuation in c, and the generic engine: " + engine.summary.reason + ")";
+      return finish();
+    }
+  }
+  const double Tmin = s.min_settling_time;
+  fill_figures(s, dyn, x0, true);
+  s.settling_time = T;
+  s.min_settling_time = Tmin;
+  s.duality_gap = s.fuel - solve::costate_dual(dyn, x0, T, on_off, p0, costate_cells(c, T));
+  if (s.singular) {
+    s.duality_gap = s.fuel + p0.dot(x0);  // no arcs off the dead-zone boundary: g = -p0 . x0
+    s.mode = s.mode.empty() ? "singular" : s.mode + " (singular)";
+  }
+  const int switches = static_cast<int>(s.switch_times[0].size() + s.switch_times[1].size());
+  s.summary.status = solve::status::optimal;
+  s.summary.reason = "exact: " + path + ", certified by the maximum principle; " + std::to_string(switches) +
+                     " switches" + (s.mode.empty() ? " (no Table 1.4 mode)" : "");
+  if (model == roll_yaw_model::exact) return finish();
+
+  // Seed: Appendix I.2 in the exact solution's mode, Newton on tau1..tau5 with sum T.
+  int quadrant = 0, sub = 0;
+  if (s.arcs.size() != 5 || !parse_mode(s.mode, quadrant, sub, 4)) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "Appendix I.2 has relations for the five-interval modes of Table 1.4 only; the exact "
+                       "solution here has " + std::to_string(s.arcs.size()) + " intervals" +
+                       (s.mode.empty() ? "" : " (mode " + s.mode + ")");
+    return finish();
+  }
+  std::array<double, 5> tau{};
+  for (int j = 0; j < 5; ++j) tau[j] = s.arcs[j].duration;
+  int it = 0;
+  const double res = solve_seed_intervals<5>(
+      [&](const auto& t) { return rotate_quadrant(quadrant, seed_fuel_mode_one(sub, t, c)); }, x0, T, tau, it);
+  if (res > 1e-12) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "the relations of Appendix I.2 have no non-negative intervals for this x0 in mode " + s.mode;
+    return finish();
+  }
+  for (int j = 0; j < 5; ++j) s.arcs[j].duration = tau[j];
+  const std::string exact_mode = s.mode;
+  fill_figures(s, dyn, x0, true);
+  s.settling_time = T;
+  s.min_settling_time = Tmin;
+  s.summary = {};
+  s.summary.status = solve::status::optimal;
+  s.summary.iterations = it;
+  s.summary.residual_norm = res;
+  s.summary.reason = "seed model: Appendix I.2, eqs. (I.7)-(I.10) with (I.4)-(I.6), first order in c (mode " +
+                     exact_mode + " from the exact solution); terminal_miss is the exact-model miss of this control";
+  return finish();
+}
+
+roll_yaw_solution roll_yaw_fuel_optimal_shooting(const Eigen::Vector4d& x0, double c, double T) {
+  validate(x0, c, T);
+  const roll_yaw_jets dyn{c};
+  roll_yaw_solution s;
+  s.settling_time = T;
+  if (x0.isZero()) return at_rest(s);
+  solve::boundary_data<4> bc;
+  bc.x0 = x0;
+  bc.tf = T;
+  bc.free_final_time = false;
+  s = engine_solution(dyn, on_off, 0.0, bc, solve::optimal_control_options{}, true);
+  s.settling_time = T;
+  return s;
+}
+
+Eigen::Vector4d seed_fuel_optimal_initial_state(const std::string& mode, const std::array<double, 5>& tau,
+                                                double c) {
+  int quadrant = 0, sub = 0;
+  if (!parse_mode(mode, quadrant, sub, 4))
+    throw_input_error("attitude", "mode", "a Table 1.4 label I.1 ... IV.4", "'" + mode + "'");
+  return rotate_quadrant(quadrant, seed_fuel_mode_one(sub, tau, c));
 }
 
 }  // namespace primer::attitude

@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
 #include <random>
+
+#include "primer/error.hpp"
 
 #include "primer/attitude/pitch.hpp"
 #include "primer/ode/integrator.hpp"
@@ -54,11 +58,13 @@ TEST(RollYawFlow, MatchesNumericalIntegrationForBothSignsOfTime) {
   }
 }
 
-// The state that the arcs of a Table 1.2 mode, with intervals tau, bring exactly to the origin.
-vec4 exact_initial_state(const att::table_mode& m, const std::array<double, 4>& tau, double c) {
+// The state that the arcs of a Table 1.2 or 1.4 mode, with intervals tau, bring exactly to the
+// origin.
+template <class Mode, std::size_t K>
+vec4 exact_initial_state(const Mode& m, const std::array<double, K>& tau, double c) {
   const att::roll_yaw_jets model{c};
   vec4 x = vec4::Zero();
-  for (int j = 3; j >= 0; --j) x = model.flow(-tau[j], x, Eigen::Vector2d(m.u[j][0], m.u[j][1]));
+  for (int j = K - 1; j >= 0; --j) x = model.flow(-tau[j], x, Eigen::Vector2d(m.u[j][0], m.u[j][1]));
   return x;
 }
 
@@ -142,20 +148,23 @@ TEST(RollYawTime, AgreesWithTheGenericEngine) {
   }
 }
 
-// LP feasibility of reaching the origin in time T (exact cell integrals from the flow).
-bool reachable_lp(const vec4& x0, double c, double T, int cells) {
+// Minimum fuel of the LP transcription on `cells` equal cells (an upper bound converging to F).
+std::optional<double> fuel_lp(const vec4& x0, double c, double T, int cells) {
   const att::roll_yaw_jets model{c};
   const double h = T / cells;
   const vec4 free = model.flow(T, x0, Eigen::Vector2d::Zero());
   return primer::test::min_fuel_lp(free, cells, h, [&](int k) {
-           Eigen::MatrixXd mk(4, 2);
-           for (int i = 0; i < 2; ++i) {
-             const vec4 cell = model.flow(h, vec4::Zero(), Eigen::Vector2d::Unit(i));
-             mk.col(i) = model.flow(T - (k + 1) * h, cell, Eigen::Vector2d::Zero());
-           }
-           return mk;
-         }).has_value();
+    Eigen::MatrixXd mk(4, 2);
+    for (int i = 0; i < 2; ++i) {
+      const vec4 cell = model.flow(h, vec4::Zero(), Eigen::Vector2d::Unit(i));
+      mk.col(i) = model.flow(T - (k + 1) * h, cell, Eigen::Vector2d::Zero());
+    }
+    return mk;
+  });
 }
+
+// LP feasibility of reaching the origin in time T.
+bool reachable_lp(const vec4& x0, double c, double T, int cells) { return fuel_lp(x0, c, T, cells).has_value(); }
 
 TEST(RollYawTime, MinimumTimeIsBracketedByALinearProgram) {
   std::mt19937_64 rng(5);
@@ -184,6 +193,185 @@ TEST(RollYawTime, AtRestNeedsNoControl) {
   const auto s = att::roll_yaw_time_optimal(vec4::Zero(), 0.1);
   EXPECT_EQ(s.summary.status, status::optimal);
   EXPECT_EQ(s.mode, "rest");
+}
+
+// ---- Fuel-optimal control (section 1.6b, Table 1.4, Appendix I.2) ----
+
+// Appendix I.2 (eqs. I.7-I.10 with I.4-I.6) is the expansion of eq. (1.35) to first order in c.
+TEST(RollYawFuelSeed, AppendixI2IsTheFirstOrderExpansionForAllSixteenModes) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> ut(0.05, 0.5);
+  for (const auto& m : att::fuel_optimal_modes()) {
+    for (int k = 0; k < 10; ++k) {
+      const std::array<double, 5> tau{ut(rng), ut(rng), ut(rng), ut(rng), ut(rng)};
+      auto err = [&](double c) {
+        return (att::seed_fuel_optimal_initial_state(m.label, tau, c) - exact_initial_state(m, tau, c)).norm();
+      };
+      EXPECT_LE(err(0.0), 1e-14) << m.label;
+      const double e1 = err(0.02), e2 = err(0.01);
+      EXPECT_GT(e1 / e2, 3.5) << m.label << " " << e1 << " " << e2;
+      EXPECT_LT(e1 / e2, 4.5) << m.label << " " << e1 << " " << e2;
+    }
+  }
+}
+
+// The body rates b1 = x2 - c x3, b2 = x4 + c x1 obey b1' = u1, b2' = u2: a lower bound on fuel.
+double rate_bound(const vec4& x, double c) { return std::abs(x(1) - c * x(2)) + std::abs(x(3) + c * x(0)); }
+
+TEST(RollYawFuel, CertifiedOnRandomStatesAndSettlingTimes) {
+  std::mt19937_64 rng(2027);
+  std::uniform_real_distribution<double> ux(-0.3, 0.3), ur(-0.1, 0.1), uT(1.001, 2.5);
+  int switches_seen[8] = {0};
+  for (int k = 0; k < primer::test::trials(1000); ++k) {
+    const vec4 x0(ux(rng), ur(rng), ux(rng), ur(rng));
+    const double Tmin = att::roll_yaw_time_optimal(x0, 0.1).settling_time;
+    const double T = Tmin * uT(rng);
+    const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, T);
+    ASSERT_EQ(s.summary.status, status::optimal) << x0.transpose() << " T " << T << ": " << s.summary.reason;
+    EXPECT_TRUE(near(s.min_settling_time, Tmin, 1e-14));
+    EXPECT_LE(s.terminal_miss, 1e-10);
+    EXPECT_LE(s.summary.max_condition_violation, 1e-10);
+    EXPECT_LE(s.summary.switching_residual, 1e-10);
+    // Weak duality: the dual at the costate found is a lower bound, so a zero gap proves the
+    // control globally optimal.
+    EXPECT_LE(std::abs(s.duality_gap), 1e-10) << x0.transpose() << " T " << T;
+    EXPECT_GE(s.fuel, rate_bound(x0, 0.1) - 1e-12);
+    double total = 0.0;
+    for (const auto& a : s.arcs) total += a.duration;
+    EXPECT_TRUE(near(total, T, 1e-13));
+    const auto n = s.switch_times[0].size() + s.switch_times[1].size();
+    EXPECT_LE(n, 6u) << x0.transpose();  // at most six switches (section 1.6b)
+    ++switches_seen[std::min<std::size_t>(n, 7)];
+    if (k % 50 == 0) {
+      EXPECT_LE(integrate_eq_1_9(0.1, x0, s.arcs).norm(), 1e-10);
+    }
+  }
+  EXPECT_GT(switches_seen[4], 0);
+}
+
+TEST(RollYawFuel, AgreesWithALinearProgram) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ux(-0.25, 0.25), ur(-0.1, 0.1), uT(1.05, 2.0);
+  for (int k = 0; k < primer::test::trials(8); ++k) {
+    const vec4 x0(ux(rng), ur(rng), ux(rng), ur(rng));
+    const double T = att::roll_yaw_time_optimal(x0, 0.1).settling_time * uT(rng);
+    const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, T);
+    ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+    const auto coarse = fuel_lp(x0, 0.1, T, 250), fine = fuel_lp(x0, 0.1, T, 1000);
+    ASSERT_TRUE(coarse.has_value() && fine.has_value()) << x0.transpose() << " T " << T;
+    // The LP restricts the control to equal cells: its optimum is above F and tends to it as
+    // the cells shrink. (GLPK's simplex stops within its own tolerances, so on the finer, nested
+    // grid it can return a vertex a little worse than the coarse one: the better of the two is
+    // the LP's bound.)
+    const double best = std::min(*coarse, *fine);
+    EXPECT_GE(best, s.fuel - 1e-9) << x0.transpose();
+    EXPECT_LE(best - s.fuel, 5e-5) << x0.transpose();
+  }
+}
+
+TEST(RollYawFuel, AgreesWithTheGenericEngine) {
+  std::mt19937_64 rng(78);
+  std::uniform_real_distribution<double> ux(-0.25, 0.25), uT(1.1, 2.0);
+  int compared = 0;
+  for (int k = 0; k < primer::test::trials(6); ++k) {
+    const vec4 x0(ux(rng), 0.0, ux(rng), 0.0);
+    const double T = att::roll_yaw_time_optimal(x0, 0.1).settling_time * uT(rng);
+    const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, T);
+    const auto e = att::roll_yaw_fuel_optimal_shooting(x0, 0.1, T);
+    ASSERT_EQ(s.summary.status, status::optimal);
+    if (e.summary.status != status::optimal) continue;  // the engine's own limits, reported
+    ++compared;
+    EXPECT_TRUE(near(e.fuel, s.fuel, 1e-9)) << x0.transpose();
+    ASSERT_EQ(e.switch_times[0].size(), s.switch_times[0].size());
+    for (std::size_t j = 0; j < s.switch_times[0].size(); ++j)
+      EXPECT_TRUE(near(e.switch_times[0][j], s.switch_times[0][j], 0.0, 1e-8));
+  }
+  EXPECT_GT(compared, 0);
+}
+
+// Fig. 1.12 (c = 0.1, T = 1, x2 = x4 = 0): the square |x1|, |x3| <= 0.25 takes four switches in
+// one of the sixteen Table 1.4 modes, the label's quadrant that of (x1, x3); the narrow band just
+// outside it, still reachable in T = 1, takes five or six.
+TEST(RollYawFuel, FourSwitchSquareOfFigure112) {
+  const char* quadrant[4] = {"I.", "II.", "III.", "IV."};
+  for (int i = -7; i <= 7; ++i)
+    for (int j = -7; j <= 7; ++j) {
+      const vec4 x0(0.0349 * i, 0.0, 0.0349 * j, 0.0);
+      if (i == 0 && j == 0) continue;
+      const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, 1.0);
+      ASSERT_EQ(s.summary.status, status::optimal) << x0.transpose();
+      EXPECT_EQ(s.switch_times[0].size() + s.switch_times[1].size(), 4u) << x0.transpose();
+      ASSERT_FALSE(s.mode.empty()) << x0.transpose();
+      if (i != 0 && j != 0) {
+        const int q = i > 0 ? (j > 0 ? 0 : 3) : (j > 0 ? 1 : 2);
+        EXPECT_EQ(s.mode.rfind(quadrant[q], 0), 0u) << x0.transpose() << " " << s.mode;
+      }
+    }
+  int outside = 0;
+  for (double x1 : {0.251, 0.2515, 0.252})
+    for (double x3 : {-0.1, 0.0, 0.05}) {
+      const auto s = att::roll_yaw_fuel_optimal(vec4(x1, 0.0, x3, 0.0), 0.1, 1.0);
+      if (s.summary.status == status::infeasible) continue;
+      ASSERT_EQ(s.summary.status, status::optimal);
+      const auto n = s.switch_times[0].size() + s.switch_times[1].size();
+      EXPECT_GE(n, 5u) << x1 << " " << x3;
+      EXPECT_LE(n, 6u) << x1 << " " << x3;
+      EXPECT_TRUE(s.mode.empty());
+      ++outside;
+    }
+  EXPECT_GE(outside, 5);
+}
+
+// Both axes already drifting towards the origin with time to spare: the optimum is singular and
+// costs exactly the body-rate bound |x2 - c x3| + |x4 + c x1| (cf. pitch, fuel |x6|).
+TEST(RollYawFuel, SingularOptimumCostsTheBodyRates) {
+  for (const vec4& x0 : {vec4(0.02, -0.05, -0.01, 0.04), vec4(-0.0185, 0.0312, -0.0401, 0.0709)}) {
+    const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, 1.5);
+    ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+    EXPECT_TRUE(s.singular);
+    EXPECT_TRUE(near(s.fuel, rate_bound(x0, 0.1), 1e-12));
+    EXPECT_LE(s.terminal_miss, 1e-10);
+    EXPECT_LE(integrate_eq_1_9(0.1, x0, s.arcs).norm(), 1e-10);
+    const auto lp = fuel_lp(x0, 0.1, 1.5, 600);
+    ASSERT_TRUE(lp.has_value());
+    EXPECT_TRUE(near(*lp, s.fuel, 1e-7));
+  }
+}
+
+TEST(RollYawFuel, BelowTheMinimumSettlingTimeIsInfeasible) {
+  const vec4 x0(0.2, 0.0, -0.1, 0.0);
+  const double Tmin = att::roll_yaw_time_optimal(x0, 0.1).settling_time;
+  const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, 0.9 * Tmin);
+  EXPECT_EQ(s.summary.status, status::infeasible);
+  EXPECT_NE(s.summary.reason.find(primer::format_number(Tmin)), std::string::npos) << s.summary.reason;
+  // At the minimum itself the fuel-optimal control is the time-optimal one.
+  const auto at = att::roll_yaw_fuel_optimal(x0, 0.1, Tmin);
+  ASSERT_EQ(at.summary.status, status::optimal);
+  EXPECT_TRUE(near(at.fuel, 2 * Tmin, 1e-12));  // both jets on throughout
+}
+
+TEST(RollYawFuel, RejectsBadInput) {
+  EXPECT_THROW(att::roll_yaw_fuel_optimal(vec4(0.1, 0, 0, 0), 0.1, 0.0), primer::input_error);
+  EXPECT_THROW(att::roll_yaw_fuel_optimal(vec4(NAN, 0, 0, 0), 0.1, 1.0), primer::input_error);
+  EXPECT_THROW(att::roll_yaw_fuel_optimal(vec4(0.1, 0, 0, 0), -0.1, 1.0), primer::input_error);
+}
+
+// The seed's first-order theory (Appendix I.2) against the exact solution: the fuel differs by
+// O(c^2) (halving c quarters the difference), and the seed's control misses the origin.
+TEST(RollYawFuelSeed, FirstOrderFuelErrorFallsLikeCSquared) {
+  const vec4 x0(0.103, 0.0, 0.100, 0.0);  // Fig. 1.14
+  double diff[2];
+  int k = 0;
+  for (double c : {0.1, 0.05}) {
+    const auto exact = att::roll_yaw_fuel_optimal(x0, c, 1.0);
+    const auto seed = att::roll_yaw_fuel_optimal(x0, c, 1.0, att::roll_yaw_model::seed);
+    ASSERT_EQ(seed.summary.status, status::optimal) << seed.summary.reason;
+    EXPECT_EQ(seed.mode, exact.mode);
+    EXPECT_GT(seed.terminal_miss, 1e-7);
+    diff[k++] = std::abs(seed.fuel - exact.fuel);
+  }
+  EXPECT_GT(diff[0] / diff[1], 3.0) << diff[0] << " " << diff[1];
+  EXPECT_LT(diff[0] / diff[1], 5.0) << diff[0] << " " << diff[1];
 }
 
 }  // namespace

@@ -120,6 +120,22 @@ TEST(Cli, RollYawExampleGivesTheTable12Mode) {
   EXPECT_EQ(run("solve " + example("pitch_time.yaml") + " --set c=0.1 --json").code, 2);
 }
 
+TEST(Cli, RollYawFuelExampleIsCertifiedAndInfeasibleBelowTheMinimum) {
+  const auto r = run("solve " + example("roll_yaw_fuel.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["mode"].get<std::string>().empty());
+  EXPECT_LE(std::abs(j["pmp_checks"]["duality_gap"].get<double>()), 1e-10);
+  EXPECT_LE(j["terminal_miss"].get<double>(), 1e-10);
+  EXPECT_EQ(j["switch_times"]["u1"].size() + j["switch_times"]["u2"].size(), 4u);
+  // T below the minimum settling time: exit 3, the minimum stated.
+  const auto low = run("solve " + example("roll_yaw_fuel.yaml") + " --set T=0.3 --json");
+  EXPECT_EQ(low.code, 3);
+  const auto jl = nlohmann::json::parse(low.out);
+  EXPECT_EQ(jl["status"], "infeasible");
+  EXPECT_NE(jl["message"].get<std::string>().find("minimum settling time"), std::string::npos) << low.out;
+}
+
 TEST(Cli, EveryAttitudeExampleSolves) {
   for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/attitude")) {
     const auto r = run("solve " + e.path().string() + " --json");

@@ -21,6 +21,7 @@ namespace primer::test {
 inline std::optional<double> min_fuel_lp(const Eigen::VectorXd& free_response, int cells, double h,
                                          const std::function<Eigen::MatrixXd(int)>& cell) {
   const int n = static_cast<int>(free_response.size());
+  glp_term_out(GLP_OFF);  // glp_adv_basis prints regardless of msg_lev
   glp_prob* lp = glp_create_prob();
   glp_set_obj_dir(lp, GLP_MIN);
   glp_add_rows(lp, n);
@@ -49,7 +50,15 @@ inline std::optional<double> min_fuel_lp(const Eigen::VectorXd& free_response, i
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_ON;
   std::optional<double> out;
-  if (glp_simplex(lp, &parm) == 0 && glp_get_status(lp) == GLP_OPT) out = glp_get_obj_val(lp);
+  int rc = glp_simplex(lp, &parm);
+  if (rc != 0 || glp_get_status(lp) != GLP_OPT) {
+    // GLPK's presolver can give up on the near-degenerate rows of a short horizon; the plain
+    // simplex from an advanced basis decides feasibility itself.
+    parm.presolve = GLP_OFF;
+    glp_adv_basis(lp, 0);
+    rc = glp_simplex(lp, &parm);
+  }
+  if (rc == 0 && glp_get_status(lp) == GLP_OPT) out = glp_get_obj_val(lp);
   glp_delete_prob(lp);
   return out;
 }

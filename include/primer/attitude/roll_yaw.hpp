@@ -6,6 +6,13 @@
 // x1 = roll psi, x3 = yaw theta, x2 and x4 their rates; to be brought to the origin.
 // Time-optimal control (section 1.5b): bang-bang, sigma = (p2, p4) of eq. (1.16), at most three
 // switches in all, the twelve modes of Table 1.2.
+// Fuel-optimal control with a prescribed settling time T (section 1.6b): F = int (|u1| + |u2|)
+// (eq. 1.26), on-off controls of eq. (1.28), usually four switches (the sixteen modes of Table 1.4),
+// at most six. The costate (p2, p4) = zeta, with P = p1 + i p3 constant, obeys
+// zeta' = -P - i c zeta: a circle at rate c, nearly a straight line for small c T.
+// Since (x2 - c x3)' = u1 and (x4 + c x1)' = u2 (the inertial body rates b1, b2 of eq. 2.7), every
+// control that reaches the origin uses at least |x2 - c x3| + |x4 + c x1| fuel; where one-signed
+// burns suffice this bound is the optimum, and it is singular (p2, p4 = const = -sgn b1, -sgn b2).
 //
 // The exact flow over an arc of constant u is written with w = x2 + i x4, z = x1 + i x3,
 // U = u1 + i u2 (then w' = -i c w + U, z' = w):
@@ -59,13 +66,18 @@ enum class roll_yaw_model { exact, seed };
 struct roll_yaw_solution {
   solve::summary summary;
   std::string mode;                  // Table 1.2 label, e.g. "I.2"; "" when none applies
-  double settling_time = 0.0;
+  double settling_time = 0.0;       // the prescribed T for the fuel problem
+  double min_settling_time = 0.0;    // the time-optimal settling time from x0 (fuel problem)
   double fuel = 0.0;                 // int (|u1| + |u2|)
   double cost = 0.0;
   std::vector<jets_arc> arcs;
   std::array<std::vector<double>, 2> switch_times;  // per channel u1, u2
   Eigen::Vector4d costate0 = Eigen::Vector4d::Zero();  // p(0) (normal, H = 0)
   double terminal_miss = 0.0;        // |x(T)| of the exact flow under the arcs
+  // Fuel problem: cost minus the Lagrange dual at costate0 (solve/arcs.hpp costate_dual), a lower
+  // bound on the fuel of every control; 0 (to rounding) proves global optimality.
+  double duality_gap = 0.0;
+  bool singular = false;             // fuel optimum with |p2| = |p4| = 1 throughout (not unique)
 };
 
 // The twelve modes of Table 1.2: the (u1, u2) of the four intervals.
@@ -78,6 +90,16 @@ const std::array<table_mode, 12>& time_optimal_modes();
 // The Table 1.2 label of an arc sequence (zero-length intervals allowed to vanish); "" if none.
 std::string time_optimal_mode_label(const std::vector<jets_arc>& arcs);
 
+// The sixteen modes of Table 1.4: the (u1, u2) of the five intervals.
+struct fuel_table_mode {
+  const char* label;
+  std::array<std::array<int, 2>, 5> u;
+};
+const std::array<fuel_table_mode, 16>& fuel_optimal_modes();
+
+// The Table 1.4 label of an arc sequence (zero-length intervals allowed to vanish); "" if none.
+std::string fuel_optimal_mode_label(const std::vector<jets_arc>& arcs);
+
 // Time-optimal roll/yaw control. model exact: the switching times solve the exact equations of
 // eq. (1.24) by Newton from the c = 0 solution, certified by the maximum principle (p0 from the
 // switches and H = 0, sign of p2, p4 on every arc); the generic PMP engine is the fallback.
@@ -88,6 +110,25 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c,
 // The same problem by the generic PMP engine alone (linear guess, homotopy, event-driven
 // shooting), with the engine's own evidence: the independent check of the exact path.
 roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c);
+
+// Fuel-optimal roll/yaw control for settling time T. model exact: Newton on the initial costate
+// with the arcs built exactly from it (solve/arcs.hpp shoot_costate), so the number of switches
+// (four, five or six) comes out of the solve; started from the decoupled c = 0 solution of each
+// axis (eqs. 1.30-1.34), continued in c if needed, with the generic engine as the fallback;
+// certified by the maximum principle (p0 rebuilt from the switches, |p2|, |p4| against the
+// controls on every arc). T below the minimum settling time gives status infeasible with the
+// minimum stated. model seed: the first-order relations of Appendix I.2, eqs. (I.7)-(I.10) with
+// (I.4)-(I.6), solved for tau1..tau5 in the exact solution's Table 1.4 mode.
+roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, double T,
+                                        roll_yaw_model model = roll_yaw_model::exact);
+
+// The same fuel problem by the generic PMP engine alone (energy guess, homotopy to L1).
+roll_yaw_solution roll_yaw_fuel_optimal_shooting(const Eigen::Vector4d& x0, double c, double T);
+
+// The initial state of Appendix I.2 (first order in c) for a Table 1.4 mode and intervals
+// tau1..tau5 (T = their sum).
+Eigen::Vector4d seed_fuel_optimal_initial_state(const std::string& mode, const std::array<double, 5>& tau,
+                                                double c);
 
 // The initial state of Appendix I.1 (first order in c) for a mode and its intervals tau1..tau4:
 // eqs. (I.1)-(I.3) for Modes I.1-I.3, transformed by eqs. (I.4)-(I.6) for Modes II-IV.

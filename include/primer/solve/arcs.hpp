@@ -21,10 +21,26 @@
 // equals the boundary between the two pieces of its control law; with the free-T condition
 // H(T) = 0 these are linear equations for p0. The result then states, from p0, the largest
 // maximum-condition violation over the arcs (sampled), the switching residual and the drift of H.
+//
+// Costate shooting (fixed T): when the number of switches is not known in advance (fuel-optimal
+// on-off control, where the costate may cross a dead-zone boundary and come back), the unknowns
+// are p0 instead. From p0 the arcs follow exactly: each switching function is split at its
+// extrema (roots of sigma_i' = -(A g_i) . p0, bracketed on a grid) into monotone pieces, and on
+// each piece it crosses the boundaries between the law's pieces at most once (TOMS 748). The
+// final state is then x(T; p0), and
+//   d x(T) / d p0 = sum over switches s of exp(A (T - t_s)) b_i (u_i^- - u_i^+) (d t_s / d p0),
+//   d t_s / d p0 = -g_i(t_s)^T / sigma_i'(t_s),
+// so Newton on x(T; p0) = 0 needs no integration. x(T; p0) is continuous where an arc is born or
+// dies (its length tends to 0), so the iteration finds the switch count by itself. The grid
+// (`samples` cells) can miss two extrema of sigma_i inside one cell; the certificate afterwards
+// checks the maximum condition on the arcs found.
 #include <Eigen/Dense>
+#include <boost/math/tools/toms748_solve.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -131,14 +147,17 @@ struct arc_certificate {
   double hamiltonian = 0.0;            // H(0)
 };
 
-// Builds p0 from the switches (and H(T) = 0 when `free_time`) and checks the maximum condition
+// Builds p0 from the switches (and H(T) = 0 when `free_time`), or takes `given_p0` (a costate
+// found otherwise, e.g. by shoot_costate: near a tangency two switches of one channel make the
+// rebuilt p0 ill-conditioned), and checks the switching conditions and the maximum condition
 // on `samples` points per arc. laws[i] is the control law of channel i; time_weight enters H.
 template <class Model>
 arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>& x0,
                                        const std::vector<dmat<Model::m>>& u,
                                        const std::vector<double>& tau,
                                        const std::array<pmp::scalar_law, Model::m>& laws,
-                                       double time_weight, bool free_time, int samples = 24) {
+                                       double time_weight, bool free_time, int samples = 24,
+                                       const std::optional<dmat<Model::n>>& given_p0 = std::nullopt) {
   constexpr int n = Model::n, m = Model::m;
   const int K = static_cast<int>(u.size());
   const auto B = model.input();
@@ -181,9 +200,14 @@ arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>&
     M.row(k) = rows[k].transpose();
     r(k) = rhs[k];
   }
-  const auto qr = M.colPivHouseholderQr();
-  c.determined = qr.rank() == n;
-  c.p0 = qr.solve(r);
+  if (given_p0) {
+    c.determined = true;
+    c.p0 = *given_p0;
+  } else {
+    const auto qr = M.colPivHouseholderQr();
+    c.determined = qr.rank() == n;
+    c.p0 = qr.solve(r);
+  }
   for (std::size_t k = 0; k < rows.size(); ++k)
     c.switching_residual = std::max(c.switching_residual, std::abs(rows[k].dot(c.p0) - rhs[k]));
   // Maximum condition and H along the arcs.
@@ -214,6 +238,199 @@ arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>&
     c.hamiltonian_drift = std::max(c.hamiltonian_drift, std::abs(hamiltonian(t, x, u[j]) - c.hamiltonian));
   }
   return c;
+}
+
+// The arcs of the control that maximises H along p(t) = exp(-A^T t) p0 on [0, T], for laws whose
+// pieces are all constant (bang-bang, on-off). `switches` receives, per switch between arc j and
+// j + 1, its channel, and d t_s / d p0.
+template <int N, int M>
+struct costate_arcs {
+  std::vector<dmat<M>> u;
+  std::vector<double> tau;
+  struct switch_point {
+    double t = 0.0;
+    int channel = 0;
+    dmat<M> jump = dmat<M>::Zero();  // u before minus u after (channel component only)
+    dmat<N> dt_dp0 = dmat<N>::Zero();
+  };
+  std::vector<switch_point> switches;
+};
+
+template <class Model>
+costate_arcs<Model::n, Model::m> arcs_from_costate(const Model& model, const dmat<Model::n>& p0, double T,
+                                                   const std::array<pmp::scalar_law, Model::m>& laws,
+                                                   int samples = 32) {
+  constexpr int n = Model::n, m = Model::m;
+  using point = typename costate_arcs<n, m>::switch_point;
+  const auto B = model.input();
+  auto g = [&](double t, int i) { return model.flow(-t, dmat<n>(B.col(i)), dmat<m>::Zero()); };
+  auto sigma = [&](double t, int i) { return g(t, i).dot(p0); };
+  auto slope = [&](double t, int i) { return -model.rate(g(t, i), dmat<m>::Zero()).dot(p0); };
+  boost::math::tools::eps_tolerance<double> tol(52);
+  auto root = [&](auto f, double a, double b) {
+    std::uintmax_t it = 80;
+    const auto r = boost::math::tools::toms748_solve(f, a, b, tol, it);
+    return 0.5 * (r.first + r.second);
+  };
+  costate_arcs<n, m> out;
+  std::vector<point> sw;
+  for (int i = 0; i < m; ++i) {
+    // Monotone pieces of sigma_i: the grid, refined at the roots of sigma_i'.
+    std::vector<double> knots{0.0};
+    double ta = 0.0, da = slope(0.0, i);
+    for (int k = 1; k <= samples; ++k) {
+      const double tb = T * k / samples, db = slope(tb, i);
+      if (db == 0.0 && k < samples) {
+        knots.push_back(tb);  // an extremum on the grid (symmetric problems put one at T / 2)
+      } else if ((da < 0) != (db < 0) && da != 0.0 && db != 0.0) {
+        knots.push_back(root([&](double t) { return slope(t, i); }, ta, tb));
+      }
+      ta = tb;
+      if (db != 0.0) da = db;
+    }
+    knots.push_back(T);
+    const auto& law = laws[i];
+    for (std::size_t k = 0; k + 1 < knots.size(); ++k) {
+      const double a = knots[k], b = knots[k + 1];
+      const double sa = sigma(a, i), sb = sigma(b, i);
+      int pa = law.piece_of(sa), pb = law.piece_of(sb);
+      // Each boundary between the end pieces is crossed once (monotone piece).
+      const int step = pb > pa ? 1 : -1;
+      for (int q = pa; q != pb; q += step) {
+        const double level = step > 0 ? law.at(q).sigma_hi : law.at(q).sigma_lo;
+        double t = a;
+        if (sa != level && sb != level) t = root([&](double tt) { return sigma(tt, i) - level; }, a, b);
+        else if (sb == level) t = b;
+        point s;
+        s.t = t;
+        s.channel = i;
+        s.jump(i) = law.control(q, level) - law.control(q + step, level);
+        const double d = slope(t, i);
+        s.dt_dp0 = d != 0.0 ? dmat<n>(-g(t, i) / d) : dmat<n>::Zero();
+        sw.push_back(s);
+      }
+    }
+  }
+  std::sort(sw.begin(), sw.end(), [](const point& a, const point& b) { return a.t < b.t; });
+  // Arcs between consecutive switch instants, each control from sigma at the arc's midpoint.
+  auto control_at = [&](double t) {
+    dmat<m> u;
+    for (int i = 0; i < m; ++i) u(i) = laws[i].control(laws[i].piece_of(sigma(t, i)), sigma(t, i));
+    return u;
+  };
+  double t0 = 0.0;
+  for (std::size_t k = 0; k <= sw.size(); ++k) {
+    const double t1 = k < sw.size() ? sw[k].t : T;
+    if (t1 > t0 || (k == sw.size() && out.u.empty())) {
+      out.u.push_back(control_at(0.5 * (t0 + t1)));
+      out.tau.push_back(t1 - t0);
+      t0 = t1;
+    }
+    if (k < sw.size()) out.switches.push_back(sw[k]);
+  }
+  return out;
+}
+
+// The Lagrange dual g(p0) of the fixed-T problem (see shoot_costate): a lower bound on the cost of
+// every admissible control that reaches the origin at T, equal to the optimal cost at the optimum.
+template <class Model>
+double costate_dual(const Model& model, const dmat<Model::n>& x0, double T,
+                    const std::array<pmp::scalar_law, Model::m>& laws, const dmat<Model::n>& p0, int samples = 32) {
+  const auto arcs = arcs_from_costate(model, p0, T, laws, samples);
+  const dmat<Model::n> xT = flow_arcs(model, x0, arcs.u, arcs.tau);
+  double cost = 0.0;
+  for (std::size_t j = 0; j < arcs.u.size(); ++j)
+    for (int i = 0; i < Model::m; ++i) cost += arcs.tau[j] * laws[i].cost(arcs.u[j](i));
+  return cost - p0.dot(model.flow(-T, xT, dmat<Model::m>::Zero()));
+}
+
+struct costate_shooting_result {
+  bool converged = false;
+  double miss = 0.0;  // |x(T)|
+  int iterations = 0;
+  double dual = 0.0;  // the Lagrange dual g(p0) at the end (= the cost when converged)
+};
+
+// Newton on p0 (modified in place) so that the control built from it by arcs_from_costate brings
+// x0 to the origin at T, safeguarded by the Lagrange dual of the fixed-T problem
+//     g(p0) = min over admissible u of [ int sum_i cost_i(u_i) - nu . x(T) ],  p0 = Phi(T)^T nu,
+//           = cost(u(p0)) - p0 . Phi(T)^{-1} x(T; p0),
+// which is concave, with gradient -Phi(T)^{-1} x(T) and Hessian -Phi(T)^{-1} d x(T) / d p0
+// (symmetric, negative semidefinite). Where a channel has no switch, x(T) does not depend on its
+// costate and plain Newton stalls (the dead zone of the on-off law); the dual's gradient still
+// points the way. Each iteration tries the Newton step (accepted if |x(T)| falls) and otherwise
+// Levenberg-Marquardt steps on g, (-Hess + mu I) d = grad, accepted if g rises. (The Newton step
+// is taken when it raises g or halves |x(T)|: near the solution g is flat to rounding.)
+template <class Model>
+costate_shooting_result shoot_costate(const Model& model, const dmat<Model::n>& x0, double T,
+                                      const std::array<pmp::scalar_law, Model::m>& laws, dmat<Model::n>& p0,
+                                      int samples = 32, int max_iterations = 100, double tolerance = 1e-14) {
+  constexpr int n = Model::n, m = Model::m;
+  using matrix = Eigen::Matrix<double, n, n>;
+  costate_shooting_result res;
+  const dmat<m> zero_u = dmat<m>::Zero();
+  struct point {
+    dmat<n> F;     // x(T)
+    dmat<n> grad;  // -Phi(T)^{-1} x(T)
+    double g = 0.0;
+  };
+  auto evaluate = [&](const dmat<n>& p, point& pt, matrix* J, matrix* hess) {
+    const auto arcs = arcs_from_costate(model, p, T, laws, samples);
+    pt.F = flow_arcs(model, x0, arcs.u, arcs.tau);
+    pt.grad = -model.flow(-T, pt.F, zero_u);
+    double cost = 0.0;
+    for (std::size_t j = 0; j < arcs.u.size(); ++j)
+      for (int i = 0; i < m; ++i) cost += arcs.tau[j] * laws[i].cost(arcs.u[j](i));
+    pt.g = cost + p.dot(pt.grad);
+    if (!J) return;
+    J->setZero();
+    hess->setZero();
+    for (const auto& s : arcs.switches) {
+      const dmat<n> kick = model.input() * s.jump;
+      *J += model.flow(T - s.t, kick, zero_u) * s.dt_dp0.transpose();
+      *hess -= model.flow(-s.t, kick, zero_u) * s.dt_dp0.transpose();
+    }
+    *hess = 0.5 * (*hess + hess->transpose()).eval();
+  };
+  const double scale = 1.0 + x0.norm();
+  point cur, trial;
+  matrix J, hess;
+  evaluate(p0, cur, &J, &hess);
+  double mu = 0.0;
+  for (res.iterations = 0; res.iterations < max_iterations; ++res.iterations) {
+    if (cur.F.norm() <= tolerance * scale) break;
+    bool accepted = false;
+    const dmat<n> newton = J.completeOrthogonalDecomposition().solve(-cur.F);
+    if (newton.allFinite()) {
+      evaluate(p0 + newton, trial, nullptr, nullptr);
+      if (trial.g > cur.g || trial.F.norm() <= 0.5 * cur.F.norm()) {
+        p0 += newton;
+        accepted = true;
+      }
+    }
+    if (!accepted) {
+      const double base = std::max(hess.norm(), 1e-12);
+      mu = std::max(mu, 1e-6 * base);
+      for (int k = 0; k < 40 && !accepted; ++k, mu *= 4.0) {
+        const dmat<n> d = (matrix(-hess) + mu * matrix::Identity()).ldlt().solve(cur.grad);
+        if (!d.allFinite()) break;
+        evaluate(p0 + d, trial, nullptr, nullptr);
+        if (trial.g > cur.g) {
+          p0 += d;
+          accepted = true;
+          mu *= 0.1;
+        }
+      }
+    }
+    if (!accepted) break;
+    evaluate(p0, cur, &J, &hess);
+  }
+  res.miss = cur.F.norm();
+  res.dual = cur.g;
+  // Near a tangency (a short arc, sigma' small at its ends) rounding stalls the iteration a little
+  // above the target; a miss within 100 times the target still counts.
+  res.converged = res.miss <= 100 * tolerance * scale;
+  return res;
 }
 
 }  // namespace primer::solve
