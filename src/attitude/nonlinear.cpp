@@ -327,13 +327,14 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
   options.validate();
   for (int i = 0; i < 6; ++i) require_finite(context, "x0[" + std::to_string(i) + "]", x0(i));
   closed_loop_result res;
-  plant_options sampled = options.plant;
   auto finish = [&](solve::status st, std::string reason) -> closed_loop_result& {
     res.summary.status = st;
     res.summary.reason = std::move(reason);
     res.angle_error = max_abs_angle(res.x_final);
     res.rate_error = max_abs_rate(res.x_final);
     res.fuel = fuel_of(res.applied);
+    res.summary.residual_norm = res.x_final.norm();
+    res.summary.evaluations = res.solves;
     res.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return res;
   };
@@ -374,6 +375,10 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
     const auto lin = control_from(x, t);
     ++res.solves;
     res.summary.iterations += lin.summary.iterations;
+    res.summary.max_condition_violation =
+        std::max(res.summary.max_condition_violation, lin.summary.max_condition_violation);
+    res.summary.switching_residual = std::max(res.summary.switching_residual, lin.summary.switching_residual);
+    res.summary.hamiltonian_drift = std::max(res.summary.hamiltonian_drift, lin.summary.hamiltonian_drift);
     if (lin.summary.status != solve::status::optimal) {
       res.time = t;
       return finish(solve::status::not_converged,
@@ -397,7 +402,7 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
       return finish(solve::status::not_converged,
                     "the linear solve returned no control outside the tolerances at tau = " + format_number(t));
     }
-    const auto step = apply_open_loop(body, x, piece, sampled, t);
+    const auto step = apply_open_loop(body, x, piece, options.plant, t);
     if (step.status != ode::status::completed) {
       res.time = step.final_time;
       res.x_final = step.x_final;

@@ -589,6 +589,14 @@ TEST(ClosedLoop, ReachesTheToleranceFromFigure19) {
   EXPECT_LT(res.time, res.open_loop_settling_time + 2.0 * std::sqrt(res.open_loop_miss) + opt.sample_period);
   EXPECT_GT(res.open_loop_miss, 1e-5);
   EXPECT_GE(res.exact_finishes, 1);
+  // Every applied command is a time-optimal jet level: each channel full on either way or off.
+  for (const auto& a : res.applied)
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::abs(a.u(i)) == 1.0 || a.u(i) == 0.0) << a.u.transpose();
+  EXPECT_TRUE(near(res.fuel, [&] {
+    double f = 0.0;
+    for (const auto& a : res.applied) f += a.duration * a.u.cwiseAbs().sum();
+    return f;
+  }(), 1e-14));
   std::printf("closed loop: time %.6f (open loop %.6f), fuel %.6f (open loop %.6f), %d solves, %d finishes, "
               "error %.2e / %.2e, open-loop miss %.3e\n",
               res.time, res.open_loop_settling_time, res.fuel, res.open_loop_fuel, res.solves, res.exact_finishes,

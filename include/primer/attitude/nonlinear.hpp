@@ -236,7 +236,10 @@ struct closed_loop_options {
 
 // Receding-horizon time-optimal control of the nonlinear plant.
 struct closed_loop_result {
-  solve::summary summary;          // optimal: reached the tolerances; otherwise the reason
+  // optimal: reached the tolerances; otherwise the reason. iterations, max_condition_violation,
+  // switching_residual, hamiltonian_drift: sums / maxima over the linear solves (their PMP
+  // certificates); evaluations: the number of solves; residual_norm: |x| at the end.
+  solve::summary summary;
   double time = 0.0;               // tau at which the tolerances were met
   double fuel = 0.0;               // int (|u1| + |u2| + |u3|) dtau
   int solves = 0;                  // linear time-optimal solves
