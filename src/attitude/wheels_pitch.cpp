@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "primer/error.hpp"
 #include "primer/pmp/control_law.hpp"
@@ -157,6 +158,7 @@ void fill_time_solution(wheels_pitch_solution& s, double x5, double x6, double k
   s.p5 = p5;
   s.p6_0 = P6 + p5 / k;
   auto p6 = [&](double tt) { return P6 * std::exp(k * tt) + p5 / k; };
+  for (auto& seg : s.segments) seg.p6 = p6(seg.start);
   auto H = [&](double tt, const Eigen::Vector2d& xx, double uu) {
     return p5 * xx(1) + p6(tt) * (-k * xx(1) + k * b + uu) - 1.0;
   };
@@ -531,6 +533,7 @@ struct shooting_outcome {
   int iterations = 0;
   double miss = inf;
   extremal_run run;  // the extremal found, segment by segment
+  std::string method;
 };
 
 // Damped Newton on f(y) = 0 with a central-difference Jacobian (f is C^1: u3 = sat(q6) is
@@ -644,6 +647,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
   const Eigen::Vector2d guess(c[0], c[1]);
   steps = 0;
   auto direct = shoot_energy(x0, T, k, 1, guess);
+  direct.method = "shooting on (p5, p6(0)) through the closed-form arcs";
   if (direct.converged) return direct;
   int total = direct.iterations;
   const auto iv = time_optimal_intervals(x0(0), x0(1), k);
@@ -652,6 +656,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
     auto r = shoot_energy(x0, T, k, 1, Eigen::Vector2d(sg * m->p5, sg * m->p6_0));
     total += r.iterations;
     r.iterations = total;
+    r.method = "shooting on (p5, p6(0)) from the Mode I.2 / II.2 relation";
     if (r.converged) return r;
     // Newton on the costate cannot settle this close to the limit: keep the mode's own solution
     // on its fixed segments.
@@ -664,6 +669,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
     o.miss = o.run.xf.norm();
     o.converged = o.miss <= 1e-12 * (1.0 + x0.norm());
     o.iterations = total;
+    o.method = "Mode I.2 / II.2 relation in tau2 (near the time-optimal limit)";
     if (o.converged) return o;
   }
   for (int M = std::clamp(static_cast<int>(std::ceil(k * T / 1.5)), 2, 32); M <= 64; M *= 2) {
@@ -671,6 +677,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
     ++steps;
     total += r.iterations;
     r.iterations = total;
+    r.method = "multiple shooting with " + std::to_string(M) + " intervals on the closed-form arcs";
     if (r.converged) return r;
   }
   direct.iterations = total;
@@ -971,8 +978,7 @@ wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T
     return finish(s);
   }
   s.summary.status = s.terminal_miss <= tol ? solve::status::optimal : solve::status::not_converged;
-  s.summary.reason = steps > 0 ? "exact: multiple shooting on the closed-form arcs (" + std::to_string(steps) + " attempts)"
-                               : "exact: shooting on (p5, p6(0)) through the closed-form arcs";
+  s.summary.reason = "exact: " + r.method;
   return finish(s);
 }
 
