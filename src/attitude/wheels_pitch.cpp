@@ -857,6 +857,12 @@ double seed_mode_i1_energy(double tau2, double tau3, double, double k) {
           (e + 1) * (e + 1) * (kt3 * kt3 * kt3 + (kt3 - 2) * (kt3 - 2) * (kt3 - 2)));
 }
 
+double derived_mode_i1_energy(double tau2, double tau3, double k) {
+  const double q = k * tau3, e = std::exp(k * tau2), D = e * q * q + (q - 2) * (q - 2);
+  const double P = e * e * (q * q + q + 1) + 2 * e * (q * q - 2 * q - 2) + q * q - 5 * q + 7;
+  return 8 * (q - 1) * P / (3 * k * D * D);
+}
+
 wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T, double k, wheels_model model) {
   const auto start = std::chrono::steady_clock::now();
   check_common(x5, x6, k);
@@ -942,9 +948,9 @@ wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T
       pattern = i1 ? std::vector<std::pair<int, double>>{{0, t1}, {-s_, t2}, {0, t3}}
                    : std::vector<std::pair<int, double>>{{-s_, t1}, {0, t2}, {s_, t3}};
       // Eq. (2.36) as printed does not reproduce the energy of its own Mode I.1 control (OCR; see
-      // docs/drafts/wheels_pitch.md): Mode I.1 reports the energy of the response instead.
-      energy = i1 ? nan : seed_mode_i2_energy(t2, t3, T, k);
-      source = i1 ? "eq. (2.35), Table 2.2 (energy from the response: eq. 2.36 is garbled)"
+      // docs/drafts/wheels_pitch.md): Mode I.1 uses the energy derived in its place.
+      energy = i1 ? derived_mode_i1_energy(t2, t3, k) : seed_mode_i2_energy(t2, t3, T, k);
+      source = i1 ? "eq. (2.35), Table 2.2, energy derived in place of the garbled eq. (2.36)"
                   : (case2 ? "eqs. (2.33)-(2.34), Table 2.2" : "eqs. (2.33)-(2.34), Table 2.1");
       s.summary.iterations = static_cast<int>(it);
     }
@@ -954,7 +960,7 @@ wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T
       s.summary.reason = "the seed's costate gives no extremal";
       return finish(s);
     }
-    if (!std::isnan(energy)) s.energy = energy;  // the seed's printed energy (eq. 2.31 / 2.34)
+    s.energy = energy;  // the seed's energy (eq. 2.31, 2.34, or the derived Mode I.1 form)
     s.cost = s.energy;
     s.summary.status = s.terminal_miss <= tol ? solve::status::optimal : solve::status::not_converged;
     s.summary.reason = "seed closed form, " + source +

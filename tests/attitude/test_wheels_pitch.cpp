@@ -248,14 +248,21 @@ TEST(WheelsPitchEnergy, SeedNumbersCase2) {
 }
 
 TEST(WheelsPitchEnergy, PrintedEquation235IsExactForModeI1) {
-  const double k = 1, T = 3;
-  for (double tau2 : {0.05, 0.3, 0.6, 0.95}) {
-    const Eigen::Vector2d a = att::seed_mode_i1_initial_angle(tau2, T, k);
-    const auto s = att::wheels_pitch_energy_optimal(a(0), 0, T, k);
-    ASSERT_EQ(s.mode, "I.1") << tau2;
-    EXPECT_TRUE(near(s.segments[1].duration, tau2, 1e-9));
-    EXPECT_TRUE(near(s.segments[2].duration, a(1), 1e-9));
+  for (const auto& [k, T] : {std::pair{1.0, 3.0}, std::pair{0.7, 5.0}, std::pair{1.8, 1.5}}) {
+    for (double f : {0.05, 0.3, 0.6, 0.95}) {
+      const double tau2 = f * (T - 2 / k);  // Mode I.1 spans tau2 in (0, T - 2/k)
+      const Eigen::Vector2d a = att::seed_mode_i1_initial_angle(tau2, T, k);
+      const auto s = att::wheels_pitch_energy_optimal(a(0), 0, T, k);
+      ASSERT_EQ(s.mode, "I.1") << tau2;
+      EXPECT_TRUE(near(s.segments[1].duration, tau2, 1e-9));
+      EXPECT_TRUE(near(s.segments[2].duration, a(1), 1e-9));
+      // The energy derived in place of the garbled (2.36) against the exact solver.
+      EXPECT_TRUE(near(att::derived_mode_i1_energy(tau2, a(1), k), s.energy, 1e-10)) << k << " " << T << " " << tau2;
+    }
   }
+  // Eq. (2.36) as printed (k = 1, T = 3, tau2 = 0.1) is far from it: the OCR is garbled.
+  const Eigen::Vector2d a = att::seed_mode_i1_initial_angle(0.1, 3.0, 1.0);
+  EXPECT_GT(std::abs(att::seed_mode_i1_energy(0.1, a(1), 3.0, 1.0) - att::derived_mode_i1_energy(0.1, a(1), 1.0)), 1.0);
 }
 
 TEST(WheelsPitchEnergy, UnsaturatedEnergyIs12X2OverT3ForEveryK) {

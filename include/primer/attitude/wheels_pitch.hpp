@@ -147,8 +147,12 @@ Eigen::Vector2d seed_mode_i2_initial_angle(double tau2, double T, double k);
 double seed_mode_i2_energy(double tau2, double tau3, double T, double k);
 // Eq. (2.35) as printed (Mode I.1, x6 = 0): x5^0 and tau3 from tau2.
 Eigen::Vector2d seed_mode_i1_initial_angle(double tau2, double T, double k);
-// Eq. (2.36) as printed: E3 of Mode I.1 from tau2, tau3.
+// Eq. (2.36) as printed: E3 of Mode I.1 from tau2, tau3 (garbled in the OCR; kept for the record).
 double seed_mode_i1_energy(double tau2, double tau3, double T, double k);
+// The Mode I.1 energy derived in its place (docs/drafts/wheels_pitch.md): with q = k tau3,
+// e = e^{k tau2}, D = e q^2 + (q - 2)^2,
+//   E3 = 8 (q - 1) [e^2 (q^2 + q + 1) + 2 e (q^2 - 2q - 2) + q^2 - 5q + 7] / (3 k D^2).
+double derived_mode_i1_energy(double tau2, double tau3, double k);
 
 // The same problems by the generic engine (solve_optimal_control): time with the bang-bang law,
 // energy with scalar_law(-1, 1, 0, 1) on the energy gauge of wheels_pitch_axis.
