@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <limits>
 
+#include "primer/attitude/nonlinear.hpp"
 #include "primer/attitude/pitch.hpp"
 #include "primer/attitude/roll_yaw.hpp"
+#include "primer/attitude/wheels_pitch.hpp"
 #include "primer/error.hpp"
 
 namespace primer::attitude {
@@ -13,8 +15,9 @@ namespace primer::attitude {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
-const std::vector<std::string> accepted_keys = {"problem", "actuator", "axes",  "criterion", "x0",
-                                                "T",       "c",        "method", "model"};
+const std::vector<std::string> accepted_keys = {
+    "problem", "actuator", "axes", "criterion", "x0",          "T",       "c",           "k",
+    "method",  "model",    "plant", "loop",     "sample_period", "inertia", "eccentricity", "gravity_gradient"};
 
 // Pitch response sampled along the arcs (both sides of every switch), exact.
 io::table trajectory(double x5, double x6, const std::vector<control_arc>& arcs) {
@@ -152,34 +155,197 @@ io::report roll_yaw_report(const std::string& crit, const std::string& meth, con
   return r;
 }
 
+
+// Reaction-wheel pitch axis (section 2.2-2.4a): time-optimal or minimum energy (eq. 2.21).
+io::report wheels_pitch_report(const std::string& crit, const std::string& meth, const std::string& model,
+                               const std::vector<double>& x0, double T, double k) {
+  const bool energy = crit == "energy";
+  const wheels_model m = model == "seed" ? wheels_model::seed : wheels_model::exact;
+  const wheels_pitch_solution s = meth == "shooting" ? wheels_pitch_shooting(energy, x0[0], x0[1], k, T)
+                                  : energy ? wheels_pitch_energy_optimal(x0[0], x0[1], T, k, m)
+                                           : wheels_pitch_time_optimal(x0[0], x0[1], k, m);
+  io::report r;
+  r.problem = "attitude";
+  r.summary = s.summary;
+  const bool solved = s.summary.status == solve::status::optimal;
+  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  warn_large_angles(r, x0, {0}, {"x5"});
+  r.fields = {{"actuator", "wheels"}, {"axes", "pitch"}, {"criterion", crit}, {"method", meth},
+              {"model", model},       {"k", k},         {"x0", x0},
+              {"units", "normalised (eq. 2.6): tau = t / t_m, t_m = sqrt(A R_a / (K_t V0)); u = V / V0; "
+                        "k = t_m K_t / (K_s I_w R_a)"}};
+  if (energy) r.fields["T"] = T;
+  if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
+  if (!solved) return r;
+  io::json segs = io::json::array();
+  for (const auto& g : s.segments)
+    segs.push_back({{"start", g.start}, {"duration", g.duration},
+                    {"u3", g.kind == 0 ? io::json("unsaturated") : io::json(g.kind)}});
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["energy"] = s.energy;
+  r.fields["switch_times"] = s.switch_times;
+  r.fields["segments"] = segs;
+  r.fields["terminal_miss"] = s.terminal_miss;
+  pmp_checks(r, s.terminal_miss);
+  io::table t{"trajectory", {"tau", "x5", "x6", "u3"}, {}};
+  constexpr int samples = 400;
+  for (int j = 0; j <= samples; ++j) {
+    const double tau = s.settling_time * j / samples;
+    const Eigen::Vector2d x = s.state(tau);
+    t.rows.push_back({tau, x(0), x(1), s.control(tau)});
+  }
+  r.tables.push_back(t);
+  return r;
+}
+
+struct six_axis_options {
+  std::string crit, plant, loop;
+  double c = 0.1, T = 0.0, sample_period = 0.05;
+  rigid_body body;
+};
+
+// All six states (jets): the linear optimum of roll/yaw (eq. 1.9) and pitch (eq. 1.10), and, on
+// the nonlinear plant (eqs. 1.4, 1.6), its open-loop miss at T or the closed loop that re-solves
+// every sample period.
+io::report six_axis_report(const six_axis_options& o, const std::vector<double>& x0v) {
+  vec6 x0;
+  for (int i = 0; i < 6; ++i) x0(i) = x0v[i];
+  io::report r;
+  r.problem = "attitude";
+  warn_large_angles(r, x0v, {0, 2, 4}, {"x1", "x3", "x5"});
+  r.fields = {{"actuator", "jets"}, {"axes", "all"},   {"criterion", o.crit}, {"plant", o.plant},
+              {"loop", o.loop},     {"c", o.c},        {"x0", x0v},           {"units", units},
+              {"inertia_ratios", {o.body.inertia_b, o.body.inertia_c}},
+              {"eccentricity", o.body.orbit.eccentricity}, {"gravity_gradient", o.body.gravity_gradient}};
+  if (o.loop == "closed") {
+    closed_loop_options cl;
+    cl.sample_period = o.sample_period;
+    cl.plant.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
+    const auto res = closed_loop_time_optimal(o.body, x0, cl);
+    r.summary = res.summary;
+    const bool ok = res.summary.status == solve::status::optimal;
+    r.cost = ok ? res.time : std::numeric_limits<double>::quiet_NaN();
+    r.fields["sample_period"] = o.sample_period;
+    r.fields["settling_time"] = res.time;
+    r.fields["fuel"] = res.fuel;
+    r.fields["solves"] = res.solves;
+    r.fields["final_angle_error"] = res.angle_error;
+    r.fields["final_rate_error"] = res.rate_error;
+    r.fields["open_loop"] = {{"settling_time", res.open_loop_settling_time},
+                             {"fuel", res.open_loop_fuel},
+                             {"terminal_miss", res.open_loop_miss}};
+    return r;
+  }
+  // The linear optimum, both subsystems.
+  std::vector<jet_arc> arcs;
+  std::string mode;
+  double settling = 0.0;
+  if (o.crit == "time") {
+    const auto lin = linear_time_optimal_control(x0, o.c);
+    r.summary = lin.summary;
+    arcs = lin.arcs;
+    settling = lin.settling_time;
+  } else {
+    const auto ry = roll_yaw_fuel_optimal(x0.head<4>(), o.c, o.T);
+    const auto p = pitch_fuel_optimal(x0(4), x0(5), o.T);
+    r.summary = ry.summary.status != solve::status::optimal || p.summary.status == solve::status::optimal
+                    ? ry.summary
+                    : p.summary;
+    if (ry.summary.status == solve::status::optimal && p.summary.status == solve::status::optimal) {
+      r.summary.max_condition_violation = std::max(ry.summary.max_condition_violation, p.summary.max_condition_violation);
+      r.summary.reason = "roll/yaw: " + ry.summary.reason + "; pitch: " + p.summary.reason;
+    }
+    arcs = merge_arcs(ry.arcs, p.arcs);
+    mode = ry.mode + " / " + p.mode;
+    settling = o.T;
+    r.fields["T"] = o.T;
+  }
+  if (r.summary.status != solve::status::optimal) {
+    r.cost = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
+  plant_options po;
+  po.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
+  const auto resp = apply_open_loop(o.body, x0, arcs, po);
+  double fuel = 0.0;
+  for (const auto& a : arcs) fuel += a.duration * a.u.cwiseAbs().sum();
+  r.cost = o.crit == "time" ? settling : fuel;
+  io::json ja = io::json::array();
+  for (const auto& a : arcs) ja.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}, {"u3", a.u(2)}});
+  if (!mode.empty()) r.fields["mode"] = mode;
+  r.fields["settling_time"] = settling;
+  r.fields["fuel"] = fuel;
+  r.fields["arcs"] = ja;
+  r.fields["terminal_miss"] = resp.miss;
+  r.fields["x_final"] = std::vector<double>(resp.x_final.data(), resp.x_final.data() + 6);
+  if (resp.status != ode::status::completed) r.warnings.push_back("plant integration: " + resp.reason);
+  pmp_checks(r, resp.miss);
+  return r;
+}
 }  // namespace
 
 io::report solve_file(const io::json& doc) {
   io::key_reader keys(doc, "attitude");
   keys.ignore("problem");
-  keys.choice("actuator", {"jets"}, "jets");
-  const std::string axes = keys.choice("axes", {"pitch", "roll_yaw"}, "pitch");
-  const std::string crit = keys.choice("criterion", {"time", "fuel"});
+  const std::string actuator = keys.choice("actuator", {"jets", "wheels"}, "jets");
+  const bool wheels = actuator == "wheels";
+  const std::string axes = wheels ? keys.choice("axes", {"pitch"}, "pitch")
+                                  : keys.choice("axes", {"pitch", "roll_yaw", "all"}, "pitch");
+  const std::string crit = wheels ? keys.choice("criterion", {"time", "energy"})
+                                  : keys.choice("criterion", {"time", "fuel"});
   const std::string meth = keys.choice("method", {"closed_form", "shooting"}, "closed_form");
   const std::string model = keys.choice("model", {"exact", "seed"}, "exact");
-  const auto x0 = keys.vector("x0", axes == "pitch" ? 2 : 4, -inf, inf);
+  const std::size_t n = axes == "pitch" ? 2 : axes == "roll_yaw" ? 4 : 6;
+  const auto x0 = keys.vector("x0", n, -inf, inf);
+  const bool fixed_T = crit != "time";
   double T = 0.0;
-  if (crit == "fuel") {
+  if (fixed_T) {
     T = keys.number("T", 0.0, inf);
     if (T == 0.0) throw_input_error("attitude", "T", "> 0", T);
   } else if (keys.has("T")) {
-    throw input_error("T", "attitude: 'T' applies only to criterion: fuel (the time-optimal settling "
-                           "time is the result), got T with criterion: time");
+    throw input_error("T", "attitude: 'T' applies only to criterion: fuel or energy (the time-optimal "
+                           "settling time is the result), got T with criterion: time");
   }
-  double c = 0.0;
-  if (axes == "roll_yaw") {
-    c = keys.number("c", 0.0, 10.0, 0.1);
-    if (meth == "shooting" && model == "seed")
-      throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
-  } else if (keys.has("c")) {
-    throw input_error("c", "attitude: 'c' couples roll and yaw and applies only to axes: roll_yaw (the "
-                           "pitch axis, eq. 1.10, does not depend on it)");
+  auto only = [&](const std::string& key, bool applies, const std::string& where) {
+    if (keys.has(key) && !applies)
+      throw input_error(key, "attitude: '" + key + "' applies only to " + where);
+  };
+  only("c", axes != "pitch", "axes: roll_yaw or all (the pitch axis, eq. 1.10, does not depend on it)");
+  only("k", wheels, "actuator: wheels (the motor damping of eq. 2.6)");
+  for (const char* key : {"plant", "loop", "sample_period", "inertia", "eccentricity", "gravity_gradient"})
+    only(key, axes == "all", "axes: all (the six-state nonlinear plant of eq. 1.6)");
+  if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
+  if (wheels) {
+    const double k = keys.number("k", 1e-6, 1e3, 1.0);
+    keys.finish(accepted_keys);
+    return wheels_pitch_report(crit, meth, model, x0, T, k);
   }
+  if (axes == "all") {
+    six_axis_options o;
+    o.crit = crit;
+    o.T = T;
+    o.c = keys.number("c", 0.0, 10.0, 0.1);
+    o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
+    o.loop = keys.choice("loop", {"open", "closed"}, "open");
+    o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
+    if (o.loop == "closed" && crit != "time")
+      throw_input_error("attitude", "criterion", "time with loop: closed", "'" + crit + "'");
+    if (meth != "closed_form" || model != "exact")
+      throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "
+                                  "model: exact)");
+    const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
+    o.body.inertia_b = inertia[1] / inertia[0];
+    o.body.inertia_c = inertia[2] / inertia[0];
+    o.body.gravity_gradient = keys.flag("gravity_gradient", false);
+    o.body.orbit.c = o.c;
+    o.body.orbit.eccentricity = keys.number("eccentricity", 0.0, 0.99, 0.0);
+    o.body.orbit.model = o.body.orbit.eccentricity > 0.0 ? orbit_rate_model::kepler : orbit_rate_model::circular;
+    o.body.validate();
+    keys.finish(accepted_keys);
+    return six_axis_report(o, x0);
+  }
+  const double c = axes == "roll_yaw" ? keys.number("c", 0.0, 10.0, 0.1) : 0.0;
   keys.finish(accepted_keys);
   // The pitch closed forms of the seed are exact: model seed and exact coincide there.
   return axes == "pitch" ? pitch_report(crit, meth, x0, T) : roll_yaw_report(crit, meth, model, x0, c, T);

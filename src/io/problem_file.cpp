@@ -142,6 +142,14 @@ std::string key_reader::choice(const std::string& key, const std::vector<std::st
   throw_input_error(m_context, name(key), "one of " + list, describe(v));
 }
 
+bool key_reader::flag(const std::string& key, bool fallback) {
+  m_read.insert(key);
+  if (!has(key)) return fallback;
+  const json& v = m_doc.at(key);
+  if (!v.is_boolean()) throw_input_error(m_context, name(key), "true or false", describe(v));
+  return v.get<bool>();
+}
+
 double key_reader::number(const std::string& key, double lo, double hi, std::optional<double> fallback) {
   m_read.insert(key);
   if (!has(key)) {

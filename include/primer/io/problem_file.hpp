@@ -40,6 +40,8 @@ class key_reader {
   // One of `allowed`; `fallback` when absent (absent without fallback is an error).
   std::string choice(const std::string& key, const std::vector<std::string>& allowed,
                      std::optional<std::string> fallback = std::nullopt);
+  // true or false; `fallback` when absent.
+  bool flag(const std::string& key, bool fallback);
   // A finite number in [lo, hi].
   double number(const std::string& key, double lo, double hi,
                 std::optional<double> fallback = std::nullopt);
