@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp problem_file.cpp)
+target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp wheels_roll_yaw.cpp problem_file.cpp)

@@ -1,13 +1,12 @@
 #include "primer/attitude/roll_yaw.hpp"
 
-#include <unsupported/Eigen/AutoDiff>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <complex>
 #include <limits>
 
+#include "primer/attitude/detail/arc_sequences.hpp"
 #include "primer/attitude/pitch.hpp"
 #include "primer/error.hpp"
 #include "primer/solve/arcs.hpp"
@@ -16,6 +15,12 @@
 namespace primer::attitude {
 
 namespace {
+
+using detail::compress;
+using detail::controls_of;
+using detail::durations_of;
+using detail::exact_from_guess;
+using detail::fill_figures;
 
 using cplx = std::complex<double>;
 
@@ -37,29 +42,6 @@ void phi12(cplx s, cplx& p1, cplx& p2) {
   const cplx e = std::exp(s);
   p1 = (e - 1.0) / s;
   p2 = (e - 1.0 - s) / (s * s);
-}
-
-std::vector<double> channel_switches(const std::vector<jets_arc>& arcs, int channel) {
-  std::vector<double> out;
-  double t = 0.0;
-  for (std::size_t j = 0; j < arcs.size(); ++j) {
-    if (j > 0 && arcs[j].u(channel) != arcs[j - 1].u(channel)) out.push_back(t);
-    t += arcs[j].duration;
-  }
-  return out;
-}
-
-// Consecutive arcs with the same control merged, zero-length arcs dropped.
-std::vector<jets_arc> compress(const std::vector<jets_arc>& arcs) {
-  std::vector<jets_arc> out;
-  for (const auto& a : arcs) {
-    if (!(a.duration > 0.0)) continue;
-    if (!out.empty() && out.back().u == a.u)
-      out.back().duration += a.duration;
-    else
-      out.push_back(a);
-  }
-  return out;
 }
 
 // Bang-bang double integrator x'' = a u from (x, v) to rest in exactly T with three arcs
@@ -138,67 +120,9 @@ Eigen::Matrix<S, 4, 1> rotate_quadrant(int quadrant, const Eigen::Matrix<S, 4, 1
   }
 }
 
-bool parse_mode(const std::string& mode, int& quadrant, int& sub) {
-  static const char* names[] = {"I", "II", "III", "IV"};
-  const auto dot = mode.find('.');
-  if (dot == std::string::npos) return false;
-  const std::string q = mode.substr(0, dot);
-  quadrant = 0;
-  for (int k = 0; k < 4; ++k)
-    if (q == names[k]) quadrant = k + 1;
-  sub = std::atoi(mode.c_str() + dot + 1);
-  return quadrant > 0 && sub >= 1 && sub <= 3;
-}
-
 template <class S>
 Eigen::Matrix<S, 4, 1> seed_state(int quadrant, int sub, const std::array<S, 4>& tau, double c) {
   return rotate_quadrant(quadrant, seed_mode_one(sub, tau, c));
-}
-
-std::vector<Eigen::Vector2d> controls_of(const std::vector<jets_arc>& arcs) {
-  std::vector<Eigen::Vector2d> u;
-  for (const auto& a : arcs) u.push_back(a.u);
-  return u;
-}
-std::vector<double> durations_of(const std::vector<jets_arc>& arcs) {
-  std::vector<double> d;
-  for (const auto& a : arcs) d.push_back(a.duration);
-  return d;
-}
-
-void fill_figures(roll_yaw_solution& s, const roll_yaw_jets& model, const Eigen::Vector4d& x0) {
-  s.settling_time = 0.0;
-  s.fuel = 0.0;
-  for (const auto& a : s.arcs) {
-    s.settling_time += a.duration;
-    s.fuel += a.duration * (std::abs(a.u(0)) + std::abs(a.u(1)));
-  }
-  s.cost = s.settling_time;
-  for (int i = 0; i < 2; ++i) s.switch_times[i] = channel_switches(s.arcs, i);
-  s.terminal_miss = solve::flow_arcs(model, x0, controls_of(s.arcs), durations_of(s.arcs)).norm();
-  s.mode = time_optimal_mode_label(s.arcs);
-}
-
-const std::array<pmp::scalar_law, 2> bang_bang = {pmp::scalar_law(-1, 1, 0, 0), pmp::scalar_law(-1, 1, 0, 0)};
-
-// Exact durations from a guess of the arcs, then the certificate. Returns true when certified.
-bool exact_from_guess(const roll_yaw_jets& model, const Eigen::Vector4d& x0,
-                      std::vector<jets_arc> arcs, roll_yaw_solution& out) {
-  const auto u = controls_of(arcs);
-  const auto r = solve::solve_durations(model, x0, u, durations_of(arcs));
-  out.summary.iterations += r.iterations;
-  if (!r.converged) return false;
-  for (std::size_t j = 0; j < arcs.size(); ++j) arcs[j].duration = r.durations[j];
-  const auto cert = solve::certify_arcs(model, x0, u, r.durations, bang_bang, 1.0, true);
-  const double tol = 1e-10;
-  if (!cert.determined || cert.max_condition_violation > tol || cert.switching_residual > tol) return false;
-  out.arcs = compress(arcs);
-  out.costate0 = cert.p0;
-  out.summary.residual_norm = r.miss;
-  out.summary.hamiltonian_drift = cert.hamiltonian_drift;
-  out.summary.max_condition_violation = cert.max_condition_violation;
-  out.summary.switching_residual = cert.switching_residual;
-  return true;
 }
 
 }  // namespace
@@ -361,90 +285,23 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
 
   // Seed: the first-order relations of Appendix I.1, solved for tau1..tau4 by Newton from the
   // exact intervals, in the exact solution's mode.
-  int quadrant = 0, sub = 0;
-  if (s.arcs.size() != 4 || !parse_mode(s.mode, quadrant, sub)) {
-    s.summary.status = solve::status::not_converged;
-    s.summary.reason = "Appendix I.1 has relations for the four-interval modes only; the exact solution "
-                       "here has " + std::to_string(s.arcs.size()) + " intervals (mode " + s.mode + ")";
-    return finish();
-  }
-  using ad = Eigen::AutoDiffScalar<Eigen::Vector4d>;
-  std::array<double, 4> tau{};
-  for (int j = 0; j < 4; ++j) tau[j] = s.arcs[j].duration;
-  int it = 0;
-  double res = 0.0;
-  for (; it < 50; ++it) {
-    std::array<ad, 4> ta;
-    for (int j = 0; j < 4; ++j) ta[j] = ad(tau[j], 4, j);
-    const auto xa = seed_state(quadrant, sub, ta, c);
-    Eigen::Vector4d F;
-    Eigen::Matrix4d J;
-    for (int i = 0; i < 4; ++i) {
-      F(i) = xa(i).value() - x0(i);
-      J.row(i) = xa(i).derivatives().transpose();
-    }
-    res = F.norm();
-    if (res <= 1e-14 * (1 + x0.norm())) break;
-    const Eigen::Vector4d step = J.colPivHouseholderQr().solve(-F);
-    for (int j = 0; j < 4; ++j) tau[j] += step(j);
-  }
-  bool positive = true;
-  for (double t : tau) positive = positive && t >= 0.0;
-  if (res > 1e-12 * (1 + x0.norm()) || !positive) {
-    s.summary.status = solve::status::not_converged;
-    s.summary.reason = "the relations of Appendix I.1 have no non-negative intervals for this x0 in mode " + s.mode;
-    return finish();
-  }
-  for (int j = 0; j < 4; ++j) s.arcs[j].duration = tau[j];
-  const std::string exact_mode = s.mode;
-  fill_figures(s, dyn, x0);
-  s.summary = {};
-  s.summary.status = solve::status::optimal;
-  s.summary.iterations = it;
-  s.summary.residual_norm = res;
-  s.summary.reason = "seed model: Appendix I.1, eqs. (I.1)-(I.6), first order in c (mode " + exact_mode +
-                     " from the exact solution); terminal_miss is the exact-model miss of this control";
+  detail::seed_intervals(
+      s, dyn, x0, x0,
+      [c](int quadrant, int sub, const auto& tau) { return seed_state(quadrant, sub, tau, c); },
+      "Appendix I.1, eqs. (I.1)-(I.6)");
   return finish();
 }
 
 roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c) {
   for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   require_in_range("attitude", "c", c, 0.0, 10.0);
-  const roll_yaw_jets dyn{c};
-  roll_yaw_solution s;
-  if (x0.isZero()) {
-    s.summary.status = solve::status::optimal;
-    s.summary.reason = "already at rest: no control";
-    s.mode = "rest";
-    return s;
-  }
-  solve::boundary_data<4> bc;
-  bc.x0 = x0;
-  bc.free_final_time = true;
-  const pmp::box_set<2> set{bang_bang};
-  solve::optimal_control_options opt;
-  opt.time_scale = std::max(1e-3, std::sqrt(x0.norm()));
-  bc.tf = opt.time_scale;
-  const auto r = solve::solve_optimal_control(dyn, set, 1.0, solve::fixed_final_state<4>{}, bc, opt);
-  s.summary = r.summary;
-  if (r.summary.status != solve::status::optimal) return s;
-  using system = pmp::extremal_system<roll_yaw_jets, pmp::box_set<2>>;
-  const system sys(dyn, set, 1.0);
-  for (const auto& seg : r.solution.flow.segments) {
-    const auto& tr = seg.trajectory;
-    const double mid = 0.5 * (tr.t_begin() + tr.t_end());
-    s.arcs.push_back({tr.t_end() - tr.t_begin(), sys.control(seg.mode, mid, tr.state(mid))});
-  }
-  s.arcs = compress(s.arcs);
-  s.costate0 = r.unknowns.head(4);
-  fill_figures(s, dyn, x0);
-  return s;
+  return detail::engine_time_optimal(roll_yaw_jets{c}, x0);
 }
 
 Eigen::Vector4d seed_time_optimal_initial_state(const std::string& mode, const std::array<double, 4>& tau,
                                                 double c) {
   int quadrant = 0, sub = 0;
-  if (!parse_mode(mode, quadrant, sub))
+  if (!detail::parse_mode(mode, quadrant, sub))
     throw_input_error("attitude", "mode", "a Table 1.2 label I.1 ... IV.3", "'" + mode + "'");
   return seed_state(quadrant, sub, tau, c);
 }

@@ -2,14 +2,19 @@
 // Exact fast path for linear time-invariant problems with piecewise-constant optimal controls:
 // switching-time Newton on the arc durations, and the maximum-principle certificate of the result.
 //
-// A model x' = A x + B u provides
+// A model x' = A x + B u + d (d a constant drift, 0 for most models) provides
 //   static constexpr int n, m;
 //   Eigen::Matrix<double, n, 1> flow(double tau, const vec<n>& x, const vec<m>& u) const;
 //       // the exact state after tau (of either sign) under constant u
-//   Eigen::Matrix<double, n, 1> rate(const vec<n>& x, const vec<m>& u) const;   // A x + B u
+//   Eigen::Matrix<double, n, 1> rate(const vec<n>& x, const vec<m>& u) const;   // A x + B u + d
 //   Eigen::Matrix<double, n, m> input() const;                                 // B
+// and optionally
+//   Eigen::Matrix<double, n, 1> propagate(double tau, const vec<n>& v) const;  // exp(A tau) v
+// Variations (of the state, of the costate) are carried by exp(A tau) alone, never by the drift:
+// linear_flow() below is propagate() when the model has it, else flow(tau, v, 0) - flow(tau, 0, 0),
+// which is exp(A tau) v for any affine model (and flow(tau, v, 0) itself when d = 0).
 // The costate p(t) = exp(-A^T t) p0 then gives the switching functions
-// sigma(t) = (exp(-A t) B)^T p0, with exp(-A t) b_i = flow(-t, b_i, 0).
+// sigma(t) = (exp(-A t) B)^T p0, with exp(-A t) b_i = linear_flow(-t, b_i).
 //
 // Durations: for a sequence of arc controls u_1..u_K, the final state is
 //   x(T) = flow(tau_K, ... flow(tau_1, x0, u_1) ..., u_K),
@@ -48,6 +53,17 @@ struct durations_result {
   int iterations = 0;
 };
 
+// exp(A tau) v: the homogeneous part of the flow, which carries variations and costates.
+template <class Model>
+dmat<Model::n> linear_flow(const Model& model, double tau, const dmat<Model::n>& v) {
+  if constexpr (requires { model.propagate(tau, v); }) {
+    return model.propagate(tau, v);
+  } else {
+    const dmat<Model::m> zero = dmat<Model::m>::Zero();
+    return model.flow(tau, v, zero) - model.flow(tau, dmat<Model::n>::Zero(), zero);
+  }
+}
+
 // Final state after the arcs.
 template <class Model>
 dmat<Model::n> flow_arcs(const Model& model, dmat<Model::n> x,
@@ -84,7 +100,7 @@ durations_result solve_durations(const Model& model, const dmat<Model::n>& x0,
     J->setZero(rows, K);
     for (int j = 0; j < K; ++j) {
       dmat<n> col = model.rate(ends[j], u[j]);
-      for (int k = j + 1; k < K; ++k) col = model.flow(t[k], col, dmat<Model::m>::Zero());
+      for (int k = j + 1; k < K; ++k) col = linear_flow(model, t[k], col);
       J->col(j).head(n) = col;
       if (total) (*J)(n, j) = 1.0;
     }
@@ -143,7 +159,7 @@ arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>&
   const int K = static_cast<int>(u.size());
   const auto B = model.input();
   // sigma_i(t) = g_i(t) . p0 with g_i(t) = exp(-A t) b_i.
-  auto g = [&](double t, int i) { return model.flow(-t, dmat<n>(B.col(i)), dmat<m>::Zero()); };
+  auto g = [&](double t, int i) { return linear_flow(model, -t, dmat<n>(B.col(i))); };
   auto piece_of_value = [](const pmp::scalar_law& law, double v) {
     int k = 0;
     while (k + 1 < law.piece_count() && !(law.at(k).b == 0.0 && law.at(k).a == v)) ++k;
@@ -164,13 +180,11 @@ arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>&
   }
   const double T = t + (K ? tau[K - 1] : 0.0);
   if (free_time) {
-    // H(T) = sigma(T) . u_K - cost(u_K) - w_t = 0 at x(T) = 0.
-    dmat<n> row = dmat<n>::Zero();
+    // H(T) = p(T) . f(0, u_K) - cost(u_K) - w_t = 0 at x(T) = 0, f(0, u_K) = B u_K + d: the
+    // drift d enters too (p(T) . v = (exp(-A T) v) . p0).
+    const dmat<n> row = linear_flow(model, -T, model.rate(dmat<n>::Zero(), u[K - 1]));
     double cost = 0.0;
-    for (int i = 0; i < m; ++i) {
-      row += u[K - 1](i) * g(T, i);
-      cost += laws[i].cost(u[K - 1](i));
-    }
+    for (int i = 0; i < m; ++i) cost += laws[i].cost(u[K - 1](i));
     rows.push_back(row);
     rhs.push_back(cost + time_weight);
   }
@@ -190,7 +204,7 @@ arc_certificate<Model::n> certify_arcs(const Model& model, const dmat<Model::n>&
   auto hamiltonian = [&](double tt, const dmat<n>& x, const dmat<m>& uu) {
     const dmat<n> p = [&] {  // p(t) = exp(-A^T t) p0: its dot with any v is (exp(-A t) v) . p0
       dmat<n> out;
-      for (int k = 0; k < n; ++k) out(k) = model.flow(-tt, dmat<n>(dmat<n>::Unit(k)), dmat<m>::Zero()).dot(c.p0);
+      for (int k = 0; k < n; ++k) out(k) = linear_flow(model, -tt, dmat<n>(dmat<n>::Unit(k))).dot(c.p0);
       return out;
     }();
     double cost = time_weight;
