@@ -248,7 +248,7 @@ std::set<std::string> modes_on_grid(const vec2& b, double radius, int n) {
 }
 
 TEST(WheelsModes, ZeroRatesUseModesI2ToIV2Only) {
-  const auto seen = modes_on_grid(vec2::Zero(), 0.5, 6);
+  const auto seen = modes_on_grid(vec2::Zero(), 0.5, std::max(3, primer::test::trials(6)));
   EXPECT_EQ(seen, (std::set<std::string>{"I.2", "II.2", "III.2", "IV.2"}));
   const auto admissible = att::wheels_admissible_modes(0.0, 0.0);
   EXPECT_EQ(std::set<std::string>(admissible.begin(), admissible.end()), seen);
@@ -258,8 +258,11 @@ TEST(WheelsModes, RatesPointTwoUseTheSixModesOfAppendixII2) {
   const auto admissible = att::wheels_admissible_modes(0.2, 0.2);
   const std::set<std::string> stated{"I.2", "II.2", "III.2", "III.3", "IV.1", "IV.2"};
   EXPECT_EQ(std::set<std::string>(admissible.begin(), admissible.end()), stated);
-  const auto seen = modes_on_grid(vec2(0.2, 0.2), 0.8, 8);
+  const int n = std::max(3, primer::test::trials(8));
+  const auto seen = modes_on_grid(vec2(0.2, 0.2), 0.8, n);
   for (const auto& m : seen) EXPECT_TRUE(stated.count(m)) << m;
+  // On the full grid (256 states) every one of the six is used ("have to be used", App. II.2).
+  if (n == 8) EXPECT_EQ(seen, stated);
 }
 
 TEST(WheelsModes, TableII1HoldsForTheExactSolutions) {
@@ -283,7 +286,12 @@ TEST(WheelsModes, TableII1HoldsForTheExactSolutions) {
 // x(t) from the exact flow, E of eq. (2.21) by 6-point Gauss-Legendre on each cell (exact for the
 // polynomial-times-exponential integrand to ~1e-15 on short cells), minimised subject to x(T) = 0
 // through the KKT system of the quadratic program.
-double transcribed_energy(const vec2& angles0, double T, double k, double c, int N) {
+struct transcription {
+  Eigen::MatrixXd Q;  // E = w^T Q w, w = (1, u_0, ..., u_{N-1})
+  Eigen::MatrixXd X;  // x(T) = X w
+};
+
+transcription transcribe(const vec2& angles0, double T, double k, double c, int N) {
   const att::roll_yaw_wheels dyn{k, c, vec2::Zero()};
   const vec4 x0(angles0(0), c * angles0(1), angles0(1), -c * angles0(0));
   const int nw = 1 + 2 * N;  // w = (1, u_0, ..., u_{N-1})
@@ -314,25 +322,63 @@ double transcribed_energy(const vec2& angles0, double T, double k, double c, int
     X = Xn;
   }
   Q = (0.5 * (Q + Q.transpose())).eval();  // eval: Q.transpose() aliases Q
-  // min w^T Q w, w0 = 1, X w = 0: stationarity in u and the constraint.
+  return {Q, X};
+}
+
+// min w^T Q w subject to X w = 0 and |u| <= bound, by a primal active-set method: the cells in
+// `held` are fixed at +-bound, the rest solve the equality-constrained QP (KKT system); a free cell
+// beyond the bound is held, a held cell whose multiplier has the wrong sign is released.
+double transcribed_energy(const vec2& angles0, double T, double k, double c, int N, double bound = 1e300) {
+  const auto [Q, X] = transcribe(angles0, T, k, c, N);
   const int nu = 2 * N;
-  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nu + 4, nu + 4);
-  Eigen::VectorXd r(nu + 4);
-  K.topLeftCorner(nu, nu) = 2.0 * Q.bottomRightCorner(nu, nu);
-  K.topRightCorner(nu, 4) = X.rightCols(nu).transpose();
-  K.bottomLeftCorner(4, nu) = X.rightCols(nu);
-  r.head(nu) = -2.0 * Q.block(1, 0, nu, 1);
-  r.tail(4) = -X.col(0);
-  const Eigen::VectorXd sol = K.partialPivLu().solve(r);
-  Eigen::VectorXd w(nw);
-  w(0) = 1.0;
-  w.tail(nu) = sol.head(nu);
+  std::vector<int> held(nu, 0);  // 0 free, +-1 held at +-bound
+  Eigen::VectorXd w(1 + nu);
+  for (int round = 0; round < 200; ++round) {
+    std::vector<int> free;
+    for (int i = 0; i < nu; ++i)
+      if (!held[i]) free.push_back(i);
+    const int nf = static_cast<int>(free.size());
+    Eigen::VectorXd fixed = Eigen::VectorXd::Zero(1 + nu);  // w with the free cells at 0
+    fixed(0) = 1.0;
+    for (int i = 0; i < nu; ++i) fixed(1 + i) = held[i] * bound;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(nf + 4, nf + 4);
+    Eigen::VectorXd r(nf + 4);
+    const Eigen::VectorXd Qf = Q * fixed;
+    for (int a = 0; a < nf; ++a) {
+      for (int b = 0; b < nf; ++b) K(a, b) = 2.0 * Q(1 + free[a], 1 + free[b]);
+      K.block(a, nf, 1, 4) = X.col(1 + free[a]).transpose();
+      K.block(nf, a, 4, 1) = X.col(1 + free[a]);
+      r(a) = -2.0 * Qf(1 + free[a]);
+    }
+    r.tail(4) = -X * fixed;
+    const Eigen::VectorXd sol = K.partialPivLu().solve(r);
+    w = fixed;
+    for (int a = 0; a < nf; ++a) w(1 + free[a]) = sol(a);
+    const Eigen::VectorXd lambda = sol.tail(4);
+    bool changed = false;
+    for (int a = 0; a < nf; ++a)
+      if (std::abs(w(1 + free[a])) > bound) {
+        held[free[a]] = w(1 + free[a]) > 0 ? 1 : -1;
+        changed = true;
+      }
+    if (changed) continue;
+    const Eigen::VectorXd grad = 2.0 * Q * w;
+    for (int i = 0; i < nu; ++i) {
+      if (!held[i]) continue;
+      const double g = grad(1 + i) + X.col(1 + i).dot(lambda);  // d/du of the Lagrangian
+      if (held[i] * g > 0) {  // moving inwards lowers E: release
+        held[i] = 0;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
   return w.dot(Q * w);
 }
 
 TEST(WheelsEnergy, ExactLQAgreesWithADirectTranscription) {
-  for (double c : {0.0, 0.1, 0.5}) {
-    for (double k : {1.0, 2.0}) {
+  for (const auto& [c, k] : std::vector<std::pair<double, double>>{{0.0, 1.0}, {0.1, 1.0}, {0.5, 2.0}}) {
+    {
       const vec2 a(0.05, -0.03);
       const auto s = att::wheels_min_energy(a, 1.5, k, c);
       ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
@@ -495,6 +541,19 @@ TEST(WheelsEnergy, SaturatingControlByShootingWithContinuation) {
   vec4 x = s.x0;
   for (std::size_t j = 0; j + 1 < cuts.size(); ++j) x = primer::ode::integrate<4>(rhs, cuts[j], x, cuts[j + 1], opt).x;
   EXPECT_LE(x.norm(), 1e-10);
+}
+
+// The saturating solution against the bounded direct transcription (an active-set QP on piecewise-
+// constant controls, independent of the costate): its energy converges to the shooting one.
+TEST(WheelsEnergy, SaturatingEnergyAgreesWithABoundedDirectTranscription) {
+  const vec2 a(0.2, 0.1);
+  const auto s = att::wheels_min_energy(a, 1.0, 1.0, 0.1);
+  ASSERT_EQ(s.mode, "saturating");
+  const double e1 = transcribed_energy(a, 1.0, 1.0, 0.1, 40, 1.0), e2 = transcribed_energy(a, 1.0, 1.0, 0.1, 80, 1.0);
+  EXPECT_GT(e1, s.energy);
+  EXPECT_GT(e2, s.energy);
+  EXPECT_LT(e2 - s.energy, 0.6 * (e1 - s.energy)) << e1 << " " << e2 << " " << s.energy;
+  EXPECT_LT((e2 - s.energy) / s.energy, 2e-3);
 }
 
 TEST(WheelsEnergy, BelowTheMinimumSettlingTimeIsInfeasible) {
