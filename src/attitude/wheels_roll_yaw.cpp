@@ -490,9 +490,13 @@ shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, dou
                       ode::direction::both});
   shot out;
   double t = 0.0;
-  for (int piece = 0; piece < 64; ++piece) {
+  for (int piece = 0; piece < 256; ++piece) {
     ode::dense_trajectory<shoot_dim> tr;
-    const auto r = ode::integrate<shoot_dim>(f, t, y, T, shooting_options(), events, keep ? &tr : nullptr);
+    // Steps of at most T / 128, so that a short excursion of |q_i| beyond the bound (two
+    // crossings) is not stepped over between two accepted steps.
+    ode::options opt = shooting_options();
+    opt.max_step = T / 128;
+    const auto r = ode::integrate<shoot_dim>(f, t, y, T, opt, events, keep ? &tr : nullptr);
     if (keep) out.pieces.push_back(std::move(tr));
     t = r.t;
     y = r.x;
@@ -501,10 +505,17 @@ shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, dou
       break;
     }
     if (r.status != ode::status::event) break;
+    // |q_i| = bound: hold the channel if |q_i| is rising, free it if falling (u is continuous, so
+    // the rate of q is the same in either mode); a grazing touch changes nothing.
     const int i = r.event_index;
-    out.switches[i].push_back(t);
+    shoot_vec dy;
+    f(t, y, dy);
     const double qi = switching_values(k, c, y.head<8>())(i);
-    f.mode[i] = f.mode[i] != 0 ? 0 : (qi > 0 ? 1 : -1);
+    const double rising = (qi > 0 ? 1.0 : -1.0) * switching_values(k, c, dy.head<8>())(i);
+    const int before = f.mode[i];
+    if (before == 0 && rising > 0) f.mode[i] = qi > 0 ? 1 : -1;
+    if (before != 0 && rising < 0) f.mode[i] = 0;
+    if (f.mode[i] != before) out.switches[i].push_back(t);
   }
   out.end = y;
   out.miss = y.head<4>();

@@ -556,6 +556,34 @@ TEST(WheelsEnergy, SaturatingEnergyAgreesWithABoundedDirectTranscription) {
   EXPECT_LT((e2 - s.energy) / s.energy, 2e-3);
 }
 
+// Fig. 2.10: the broken line (states restorable in time <= 1, from the time-optimal solution)
+// encloses the nonsaturating region; between them the control saturates, beyond it T = 1 is
+// infeasible. Along rays: the radius where the minimum time is 1, by bisection on the exact
+// time-optimal solver, against the energy solver's verdicts just inside and outside.
+// (th = 0 is also the regression case of a short excursion of |q2| beyond the bound that a long
+// integration step stepped over, which made x(T; p0) jump and stalled the continuation at 1.0012.)
+TEST(WheelsEnergy, Figure210TimeOneBoundaryEnclosesTheNonsaturatingRegion) {
+  for (double th : {0.0, 0.3, 1.2, 4.0}) {
+    const vec2 dir(std::cos(th), std::sin(th));
+    auto tmin = [&](double r) {
+      const vec4 x0(r * dir(0), 0.1 * r * dir(1), r * dir(1), -0.1 * r * dir(0));  // eq. (2.18)
+      return att::wheels_time_optimal(x0, 1.0, 0.1).settling_time;
+    };
+    double lo = 0.05, hi = 1.0;
+    for (int j = 0; j < 40; ++j) {
+      const double mid = 0.5 * (lo + hi);
+      (tmin(mid) < 1.0 ? lo : hi) = mid;
+    }
+    const double r_time = lo, r_free = 1.0 / att::wheels_min_energy(dir, 1.0, 1.0, 0.1).max_control;
+    EXPECT_GT(r_time, 1.05 * r_free) << th;
+    const auto inside = att::wheels_min_energy(0.99 * r_time * dir, 1.0, 1.0, 0.1);
+    EXPECT_EQ(inside.summary.status, status::optimal) << th << ": " << inside.summary.reason;
+    EXPECT_EQ(inside.mode, "saturating");
+    EXPECT_LE(inside.terminal_miss, 1e-10);
+    EXPECT_EQ(att::wheels_min_energy(1.01 * r_time * dir, 1.0, 1.0, 0.1).summary.status, status::infeasible) << th;
+  }
+}
+
 TEST(WheelsEnergy, BelowTheMinimumSettlingTimeIsInfeasible) {
   const vec2 a(0.3, 0.2);
   const vec4 x0(0.3, 0.02, 0.2, -0.03);
