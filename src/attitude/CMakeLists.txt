@@ -1,1 +1,2 @@
-target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp wheels_pitch.cpp nonlinear.cpp problem_file.cpp)
+target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp wheels_pitch.cpp wheels_roll_yaw.cpp nonlinear.cpp
+                              problem_file.cpp)
