@@ -8,6 +8,7 @@
 #include "primer/attitude/pitch.hpp"
 #include "primer/attitude/roll_yaw.hpp"
 #include "primer/attitude/wheels_pitch.hpp"
+#include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
 
 namespace primer::attitude {
@@ -199,6 +200,68 @@ io::report wheels_pitch_report(const std::string& crit, const std::string& meth,
   return r;
 }
 
+// Reaction-wheel roll/yaw (sections 2.3b, 2.4b, Appendix II): time-optimal, or minimum energy
+// from rest relative to the inertial frame (b = 0, eq. 2.18).
+io::report wheels_roll_yaw_report(const std::string& crit, const std::string& meth, const std::string& model,
+                                  const std::vector<double>& x0v, double c, double T, double k) {
+  const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
+  const roll_yaw_model m = model == "seed" ? roll_yaw_model::seed : roll_yaw_model::exact;
+  io::report r;
+  r.problem = "attitude";
+  warn_large_angles(r, x0v, {0, 2}, {"x1", "x3"});
+  r.fields = {{"actuator", "wheels"}, {"axes", "roll_yaw"}, {"criterion", crit}, {"method", meth},
+              {"model", model},       {"c", c},            {"k", k},           {"x0", x0v}};
+  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
+  r.fields["initial_body_rates"] = {b(0), b(1)};
+  if (crit == "energy") {
+    if (meth == "shooting")
+      throw_input_error("attitude", "method", "closed_form for actuator: wheels, axes: roll_yaw, criterion: energy "
+                        "(the engine cannot pose the cross term of eq. 2.21)", "'shooting'");
+    if (b.norm() > 1e-12 * (1.0 + x0.norm()))
+      throw input_error("x0", "attitude: criterion: energy with wheels starts from rest in inertial space (eq. 2.18): "
+                              "x2 = c x3 and x4 = -c x1, got initial body rates (" + format_number(b(0)) + ", " +
+                              format_number(b(1)) + ")");
+    const auto s = wheels_min_energy(Eigen::Vector2d(x0(0), x0(2)), T, k, c, m);
+    r.summary = s.summary;
+    const bool ok = s.summary.status == solve::status::optimal;
+    r.cost = ok ? s.energy : std::numeric_limits<double>::quiet_NaN();
+    r.fields["T"] = T;
+    if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
+    if (!ok) return r;
+    r.fields["mode"] = s.mode;
+    r.fields["energy"] = s.energy;
+    r.fields["max_control"] = s.max_control;
+    r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}};
+    r.fields["terminal_miss"] = s.terminal_miss;
+    r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
+    pmp_checks(r, s.terminal_miss);
+    io::table t{"control", {"tau", "u1", "u2"}, {}};
+    for (int j = 0; j <= 400; ++j) {
+      const double tau = T * j / 400;
+      const Eigen::Vector2d u = wheels_energy_control(s, k, c, tau);
+      t.rows.push_back({tau, u(0), u(1)});
+    }
+    r.tables.push_back(t);
+    return r;
+  }
+  const auto s = meth == "shooting" ? wheels_time_optimal_shooting(x0, k, c) : wheels_time_optimal(x0, k, c, m);
+  r.summary = s.summary;
+  const bool ok = s.summary.status == solve::status::optimal;
+  r.cost = ok ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  if (!ok) return r;
+  io::json arcs = io::json::array();
+  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}};
+  r.fields["arcs"] = arcs;
+  r.fields["admissible_modes"] = wheels_admissible_modes(b(0), b(1));
+  r.fields["terminal_miss"] = s.terminal_miss;
+  r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
+  pmp_checks(r, s.terminal_miss);
+  return r;
+}
+
 struct six_axis_options {
   std::string crit, plant, loop;
   double c = 0.1, T = 0.0, sample_period = 0.05;
@@ -290,7 +353,7 @@ io::report solve_file(const io::json& doc) {
   keys.ignore("problem");
   const std::string actuator = keys.choice("actuator", {"jets", "wheels"}, "jets");
   const bool wheels = actuator == "wheels";
-  const std::string axes = wheels ? keys.choice("axes", {"pitch"}, "pitch")
+  const std::string axes = wheels ? keys.choice("axes", {"pitch", "roll_yaw"}, "pitch")
                                   : keys.choice("axes", {"pitch", "roll_yaw", "all"}, "pitch");
   const std::string crit = wheels ? keys.choice("criterion", {"time", "energy"})
                                   : keys.choice("criterion", {"time", "fuel"});
@@ -318,8 +381,10 @@ io::report solve_file(const io::json& doc) {
   if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   if (wheels) {
     const double k = keys.number("k", 1e-6, 1e3, 1.0);
+    const double c = axes == "roll_yaw" ? keys.number("c", 0.0, 10.0, 0.1) : 0.0;
     keys.finish(accepted_keys);
-    return wheels_pitch_report(crit, meth, model, x0, T, k);
+    return axes == "pitch" ? wheels_pitch_report(crit, meth, model, x0, T, k)
+                           : wheels_roll_yaw_report(crit, meth, model, x0, c, T, k);
   }
   if (axes == "all") {
     six_axis_options o;
@@ -398,6 +463,42 @@ std::vector<std::vector<std::string>> demo_rows() {
   };
   add_fuel("exact (costate Newton, dual-certified)", roll_yaw_fuel_optimal(x14, 0.1, 1.0));
   add_fuel("seed, Appendix I.2 (first order in c)", roll_yaw_fuel_optimal(x14, 0.1, 1.0, roll_yaw_model::seed));
+  // Reaction wheels, k = 1.
+  auto status_cost = [](const solve::summary& sm, double cost) {
+    return std::vector<std::string>{solve::to_string(sm.status), sm.status == solve::status::optimal ? fmt(cost, "%.12f") : "-"};
+  };
+  auto push = [&](const std::string& label, const std::string& method, const std::string& x0s, const std::string& T,
+                  const solve::summary& sm, double cost, const std::string& detail) {
+    auto sc = status_cost(sm, cost);
+    rows.push_back({label, method, x0s, T, sc[0], sc[1], detail});
+  };
+  for (auto m : {wheels_model::exact, wheels_model::seed}) {
+    const auto w = wheels_pitch_energy_optimal(1.6, 0.0, 3.0, 1.0, m);
+    push("wheels pitch, minimum energy, k = 1", m == wheels_model::exact ? "exact" : "seed, eqs. (2.33)-(2.36)",
+         "(1.6, 0)", "3", w.summary, w.energy, "mode " + w.mode);
+  }
+  const Eigen::Vector4d x24(0.074, 0.013, 0.134, -0.007);
+  for (auto m : {roll_yaw_model::exact, roll_yaw_model::seed}) {
+    const auto w = wheels_time_optimal(x24, 1.0, 0.1, m);
+    push("wheels roll/yaw, time-optimal, k = 1, c = 0.1",
+         m == roll_yaw_model::exact ? "exact" : "seed, Appendix II.1", "(0.074, 0.013, 0.134, -0.007)", "-",
+         w.summary, w.cost, "mode " + w.mode + ", exact-model miss " + fmt(w.terminal_miss, "%.1e"));
+  }
+  // The nonlinear plant (eqs. 1.4, 1.6): Fig. 1.9's x0 with the linear time-optimal control, open
+  // and closed loop.
+  vec6 x9;
+  x9 << 0.087, 0.0, 0.099, 0.0, 0.090, 0.0;
+  rigid_body body;
+  body.orbit.c = 0.1;
+  const auto lin = linear_time_optimal_control(x9, 0.1);
+  const auto open = apply_open_loop(body, x9, lin.arcs);
+  push("nonlinear plant, open loop (Fig. 1.9)", "linear time-optimal control", "(0.087, 0, 0.099, 0, 0.090, 0)", "-",
+       lin.summary, lin.settling_time, "nonlinear miss |x(T)| " + fmt(open.miss, "%.2e"));
+  const auto closed = closed_loop_time_optimal(body, x9);
+  push("nonlinear plant, closed loop (Fig. 1.9)", "re-solve every 0.05", "(0.087, 0, 0.099, 0, 0.090, 0)", "-",
+       closed.summary, closed.time,
+       std::to_string(closed.solves) + " solves, fuel " + fmt(closed.fuel, "%.4f") + " (open loop " +
+           fmt(closed.open_loop_fuel, "%.4f") + "), final error " + fmt(std::max(closed.angle_error, closed.rate_error), "%.1e"));
   return rows;
 }
 

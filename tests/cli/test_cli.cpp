@@ -136,6 +136,26 @@ TEST(Cli, RollYawFuelExampleIsCertifiedAndInfeasibleBelowTheMinimum) {
   EXPECT_NE(jl["message"].get<std::string>().find("minimum settling time"), std::string::npos) << low.out;
 }
 
+TEST(Cli, WheelsAndPlantKeysAreCheckedAndNamed) {
+  auto field = [&](const std::string& args) {
+    const auto r = run("solve " + args + " --json");
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    return nlohmann::json::parse(r.out).value("field", std::string());
+  };
+  EXPECT_EQ(field(example("pitch_time.yaml") + " --set k=1"), "k");
+  EXPECT_EQ(field(example("roll_yaw_time.yaml") + " --set plant=nonlinear"), "plant");
+  EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set inertia=[1,2]"), "inertia");
+  EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gravity_gradient=3"), "gravity_gradient");
+  // Minimum energy with wheels starts from rest in inertial space (eq. 2.18).
+  EXPECT_EQ(field(example("wheels_roll_yaw_energy.yaml") + " --set x0=[0.07,0,0.05,0]"), "x0");
+  // The nonlinear plant's miss is reported beside the linear solution's certificate.
+  const auto r = run("solve " + example("all_time_nonlinear.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["terminal_miss"].get<double>(), 1e-5);  // the linear optimum misses on the plant
+  EXPECT_LT(j["terminal_miss"].get<double>(), 0.05);
+}
+
 TEST(Cli, EveryAttitudeExampleSolves) {
   for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/attitude")) {
     const auto r = run("solve " + e.path().string() + " --json");
