@@ -400,6 +400,13 @@ io::report solve_file(const io::json& doc) {
       throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "
                                   "model: exact)");
     const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
+    // Principal moments of a rigid body obey the triangle inequalities.
+    for (int i = 0; i < 3; ++i)
+      if (inertia[i] > inertia[(i + 1) % 3] + inertia[(i + 2) % 3])
+        throw input_error("inertia", "attitude: 'inertia' [A, B, C] must satisfy the triangle inequalities of "
+                                     "principal moments (each <= the sum of the other two), got [" +
+                                         format_number(inertia[0]) + ", " + format_number(inertia[1]) + ", " +
+                                         format_number(inertia[2]) + "]");
     o.body.inertia_b = inertia[1] / inertia[0];
     o.body.inertia_c = inertia[2] / inertia[0];
     o.body.gravity_gradient = keys.flag("gravity_gradient", false);

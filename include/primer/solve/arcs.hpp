@@ -373,9 +373,9 @@ struct costate_shooting_result {
 // which is concave, with gradient -Phi(T)^{-1} x(T) and Hessian -Phi(T)^{-1} d x(T) / d p0
 // (symmetric, negative semidefinite). Where a channel has no switch, x(T) does not depend on its
 // costate and plain Newton stalls (the dead zone of the on-off law); the dual's gradient still
-// points the way. Each iteration tries the Newton step (accepted if |x(T)| falls) and otherwise
-// Levenberg-Marquardt steps on g, (-Hess + mu I) d = grad, accepted if g rises. (The Newton step
-// is taken when it raises g or halves |x(T)|: near the solution g is flat to rounding.)
+// points the way. Each iteration tries the Newton step, accepted when it raises g or halves
+// |x(T)| (near the solution g is flat to rounding), and otherwise Levenberg-Marquardt steps on g,
+// (-Hess + mu I) d = grad, accepted if g rises.
 template <class Model>
 costate_shooting_result shoot_costate(const Model& model, const dmat<Model::n>& x0, double T,
                                       const std::array<pmp::scalar_law, Model::m>& laws, dmat<Model::n>& p0,
