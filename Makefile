@@ -5,7 +5,7 @@
 .PHONY: demo test deps build test-sanitize bench
 
 PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
-            libcli11-dev libgtest-dev libbenchmark-dev libglpk-dev
+            libcli11-dev libgtest-dev libbenchmark-dev libglpk-dev gnuplot-nox
 JOBS ?= $(shell nproc)
 
 deps:

@@ -1,14 +1,20 @@
 // primer: the command-line client of the library. No solver logic lives here.
 //
 // Exit codes: 0 solved, 2 invalid input, 3 infeasible or not converged, 1 internal error.
+// `primer map` exits 0 when the map is written, even if some points are infeasible (the summary
+// line counts them), and 2 for a malformed --grid, a key that is not numeric, or when every
+// point is invalid input.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
 #include <iostream>
 
 #include "primer/error.hpp"
+#include "primer/io/map.hpp"
 #include "primer/run.hpp"
 #include "primer/version.hpp"
 
@@ -48,18 +54,11 @@ void print_human(const primer::io::report& r) {
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
 }
 
-int run_solve(const std::string& file, const std::vector<std::string>& sets, bool as_json,
-              const std::string& out_dir) {
+// Runs `body`, mapping input_error to exit 2 and any other exception to exit 1.
+template <class F>
+int guarded(bool as_json, const F& body) {
   try {
-    auto doc = primer::io::load_problem_file(file);
-    for (const auto& s : sets) primer::io::apply_override(doc, s);
-    const auto report = primer::solve_problem(doc);
-    if (as_json)
-      std::cout << report.to_json().dump(2) << "\n";
-    else
-      print_human(report);
-    if (!out_dir.empty()) primer::io::write_output_dir(report, out_dir);
-    return exit_for(report.summary.status);
+    return body();
   } catch (const primer::input_error& e) {
     print_error(as_json, "invalid_input", e.what(), e.field());
     return invalid;
@@ -67,6 +66,65 @@ int run_solve(const std::string& file, const std::vector<std::string>& sets, boo
     print_error(as_json, "internal", e.what());
     return internal;
   }
+}
+
+primer::io::json load(const std::string& file, const std::vector<std::string>& sets) {
+  auto doc = primer::io::load_problem_file(file);
+  for (const auto& s : sets) primer::io::apply_override(doc, s);
+  return doc;
+}
+
+int run_solve(const std::string& file, const std::vector<std::string>& sets, bool as_json,
+              const std::string& out_dir) {
+  return guarded(as_json, [&] {
+    const auto report = primer::solve_problem(load(file, sets));
+    if (as_json)
+      std::cout << report.to_json().dump(2) << "\n";
+    else
+      print_human(report);
+    if (!out_dir.empty()) primer::io::write_output_dir(report, out_dir);
+    return exit_for(report.summary.status);
+  });
+}
+
+// A one-line progress bar on stderr, redrawn in place; only on a terminal.
+void draw_progress(std::size_t done, std::size_t total) {
+  const int width = 40;
+  const auto filled = static_cast<int>(width * done / total);
+  std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, ' ') << "] " << done << "/" << total
+            << (done == total ? "\n" : "") << std::flush;
+}
+
+int run_map(const std::string& file, const std::vector<std::string>& grids, const std::vector<std::string>& sets,
+            bool as_json, const std::string& out_dir) {
+  return guarded(as_json, [&] {
+    const auto doc = load(file, sets);
+    std::vector<primer::io::grid_axis> axes;
+    for (const auto& g : grids) axes.push_back(primer::io::parse_grid(g));
+    primer::io::map_options options;
+    if (isatty(STDERR_FILENO)) options.progress = draw_progress;
+    const auto result = primer::io::run_map(doc, axes, options);
+    const auto counts = result.status_counts();
+    std::string title = std::filesystem::path(file).filename().string();
+    for (const auto& a : axes) title += "  " + a.key;
+    const char* gnuplot = std::getenv("PRIMER_GNUPLOT");
+    const auto files = primer::io::write_map_dir(result, out_dir, title, gnuplot ? gnuplot : "gnuplot");
+    if (as_json) {
+      auto j = primer::io::map_summary(result);
+      j["status"] = "done";
+      j["dir"] = out_dir;
+      j["png"] = files.png;
+      j["warnings"] = files.warnings;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << "map: " << result.points.size() << " points in " << result.wall_time << " s on " << result.threads
+                << " threads:";
+      for (const auto& [status, n] : counts) std::cout << " " << n << " " << status;
+      std::cout << "\n  wrote " << out_dir << "/map.csv, map.json, map.gp" << (files.png ? ", map.png" : "") << "\n";
+      for (const auto& w : files.warnings) std::cout << "  warning: " << w << "\n";
+    }
+    return solved;
+  });
 }
 
 int run_demo(const std::string& out_dir) {
@@ -119,6 +177,18 @@ int main(int argc, char** argv) {
   solve->add_flag("--json", as_json, "print one JSON object on stdout");
   solve->add_option("--out", out_dir, "write result.json and trajectory CSV files into DIR");
 
+  auto* map = app.add_subcommand("map", "solve a problem file over a 1-D or 2-D grid of a numeric key");
+  std::string map_file, map_dir = "primer-map";
+  std::vector<std::string> grids, map_sets;
+  bool map_json = false;
+  map->add_option("FILE", map_file, "problem file (YAML)")->required();
+  map->add_option("--grid", grids, "sweep KEY=LO:HI:N (KEY: name, a.b or x0[2]); once or twice")
+      ->required()
+      ->take_all();
+  map->add_option("--set", map_sets, "override a key: KEY=VALUE (vectors as [a,b,c])")->take_all();
+  map->add_flag("--json", map_json, "print the summary as one JSON object on stdout");
+  map->add_option("--out", map_dir, "folder of map.csv, map.json, map.gp, map.png");
+
   auto* demo = app.add_subcommand("demo", "solve the built-in showcase problems and write a report");
   std::string demo_dir = "primer-demo";
   demo->add_option("--out", demo_dir, "folder of report.md");
@@ -130,5 +200,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : invalid;
   }
   if (solve->parsed()) return run_solve(file, sets, as_json, out_dir);
+  if (map->parsed()) return run_map(map_file, grids, map_sets, map_json, map_dir);
   return run_demo(demo_dir);
 }

@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE problem_file.cpp report.cpp)
+target_sources(primer PRIVATE problem_file.cpp report.cpp map.cpp)

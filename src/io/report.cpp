@@ -47,7 +47,15 @@ std::string to_csv(const table& t) {
   return os.str();
 }
 
-void write_output_dir(const report& r, const std::filesystem::path& dir) {
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path.filename().string());
+}
+
+void write_folder_atomically(const std::filesystem::path& dir,
+                             const std::function<void(const std::filesystem::path& staging)>& fill) {
   namespace fs = std::filesystem;
   const fs::path target = fs::absolute(dir);
   const fs::path parent = target.parent_path();
@@ -60,14 +68,11 @@ void write_output_dir(const report& r, const std::filesystem::path& dir) {
     throw std::runtime_error("cannot write output folder '" + dir.string() + "': " + what);
   };
   if (!fs::create_directory(staging, ec)) fail("cannot create " + staging.string());
-  auto write = [&](const std::string& name, const std::string& text) {
-    std::ofstream out(staging / name);
-    out << text;
-    out.close();
-    if (!out) fail("cannot write " + name);
-  };
-  write("result.json", r.to_json().dump(2) + "\n");
-  for (const auto& t : r.tables) write(t.name + ".csv", to_csv(t));
+  try {
+    fill(staging);
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
   // Replace the previous folder only now that the new one is complete.
   if (fs::exists(target)) {
     const fs::path old = parent / (target.filename().string() + ".old-" + std::to_string(rd()));
@@ -83,6 +88,13 @@ void write_output_dir(const report& r, const std::filesystem::path& dir) {
     fs::rename(staging, target, ec);
     if (ec) fail("cannot rename " + staging.string());
   }
+}
+
+void write_output_dir(const report& r, const std::filesystem::path& dir) {
+  write_folder_atomically(dir, [&](const std::filesystem::path& staging) {
+    write_text_file(staging / "result.json", r.to_json().dump(2) + "\n");
+    for (const auto& t : r.tables) write_text_file(staging / (t.name + ".csv"), to_csv(t));
+  });
 }
 
 }  // namespace primer::io

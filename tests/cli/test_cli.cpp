@@ -6,7 +6,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "support/tolerance.hpp"
@@ -21,8 +23,8 @@ struct run_result {
   std::string out;
 };
 
-run_result run(const std::string& args) {
-  const std::string cmd = std::string(PRIMER_CLI) + " " + args + " 2>/dev/null";
+run_result run(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + std::string(PRIMER_CLI) + " " + args + " 2>/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -141,6 +143,64 @@ TEST(Cli, EveryAttitudeExampleSolves) {
     const auto r = run("solve " + e.path().string() + " --json");
     EXPECT_EQ(r.code, 0) << e.path() << ": " << r.out;
   }
+}
+
+// A 5 x 5 map of the roll/yaw time-optimal settling time over x1^0 and x3^0 (the seed's
+// Figs. 1.6-1.8): exit 0, one CSV row per point, the summary, the PNG when gnuplot is present.
+TEST(Cli, MapWritesCsvSummaryScriptAndPng) {
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_map";
+  fs::remove_all(dir);
+  const auto r = run("map " + example("roll_yaw_time.yaml") + " --grid x0[0]=-0.3:0.3:5 --grid x0[2]=-0.3:0.3:5 --json --out " +
+                     dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"], 25);
+  EXPECT_EQ(j["status_counts"]["optimal"], 25);
+  EXPECT_EQ(j["grid"][1]["key"], "x0[2]");
+  // At the origin the attitude is already at rest: the least settling time is 0 there.
+  EXPECT_EQ(j["cost_min"].get<double>(), 0.0);
+  EXPECT_EQ(j["cost_min_at"]["x0[0]"].get<double>(), 0.0);
+  std::ifstream csv(dir / "map.csv");
+  std::string line;
+  std::size_t lines = 0;
+  while (std::getline(csv, line)) ++lines;
+  EXPECT_EQ(lines, 26u);
+  EXPECT_TRUE(fs::exists(dir / "map.gp"));
+  EXPECT_TRUE(fs::exists(dir / "map.json"));
+  if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {
+    EXPECT_TRUE(j["png"].get<bool>()) << r.out;
+    std::ifstream png(dir / "map.png", std::ios::binary);
+    char sig[8] = {};
+    png.read(sig, 8);
+    EXPECT_EQ(std::string(sig, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  }
+  // Without gnuplot: still exit 0, CSV and script written, and how to get the PNG.
+  fs::remove_all(dir);
+  const auto none = run("map " + example("pitch_time.yaml") + " --grid x0[0]=0.1:0.3:3 --out " + dir.string(),
+                        "PRIMER_GNUPLOT=primer-no-such-gnuplot ");
+  EXPECT_EQ(none.code, 0);
+  EXPECT_NE(none.out.find("apt-get install gnuplot-nox"), std::string::npos) << none.out;
+  EXPECT_TRUE(fs::exists(dir / "map.csv"));
+  EXPECT_FALSE(fs::exists(dir / "map.png"));
+  fs::remove_all(dir);
+}
+
+TEST(Cli, MapBadGridExitsTwoAndNamesTheKey) {
+  const auto r = run("map " + example("pitch_time.yaml") + " --grid x0[0]=0.1:0.3 --json");
+  EXPECT_EQ(r.code, 2);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["field"], "x0[0]");
+  EXPECT_NE(j["message"].get<std::string>().find("KEY=LO:HI:N"), std::string::npos);
+  EXPECT_NE(j["message"].get<std::string>().find("got 'x0[0]=0.1:0.3'"), std::string::npos);
+  const auto text = run("map " + example("pitch_time.yaml") + " --grid criterion=0:1:3 --json");
+  EXPECT_EQ(text.code, 2);
+  EXPECT_EQ(nlohmann::json::parse(text.out)["field"], "criterion");
+  EXPECT_EQ(run("map " + example("pitch_time.yaml")).code, 2);  // --grid is required
+  // Every point invalid (an unknown key) is bad input too, and writes nothing.
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_map_bad";
+  fs::remove_all(dir);
+  EXPECT_EQ(run("map " + example("pitch_time.yaml") + " --grid colour=0:1:3 --out " + dir.string()).code, 2);
+  EXPECT_FALSE(fs::exists(dir));
 }
 
 TEST(Cli, HelpAndVersion) {

@@ -5,6 +5,7 @@
 // "residual_norm", "hamiltonian_drift", "max_condition_violation", "switching_residual",
 // "continuation_steps", "wall_time"}, "warnings", ...the family's own fields}.
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,15 @@ struct report {
 // Writes <dir>/result.json and <dir>/<table>.csv atomically: everything goes to a fresh sibling
 // folder first, which replaces `dir` only once complete, so a failure leaves no partial result.
 void write_output_dir(const report& r, const std::filesystem::path& dir);
+
+// Calls `fill(staging)` on a fresh sibling folder of `dir`, then replaces `dir` with it, so that
+// no partial result ever has the final name. An exception from `fill` removes the staging folder
+// and is rethrown as std::runtime_error naming `dir`.
+void write_folder_atomically(const std::filesystem::path& dir,
+                             const std::function<void(const std::filesystem::path& staging)>& fill);
+
+// Writes `text` to `path` (std::runtime_error when that fails).
+void write_text_file(const std::filesystem::path& path, const std::string& text);
 
 // CSV text of a table (full double precision).
 std::string to_csv(const table& t);
