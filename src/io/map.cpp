@@ -172,8 +172,19 @@ const std::vector<std::string>& palette() {
 }  // namespace
 
 double grid_axis::value(std::size_t i) const {
+  if (i == 0) return lo;
   if (i + 1 >= n) return hi;
-  return lo + (hi - lo) * static_cast<double>(i) / static_cast<double>(n - 1);
+  // Rounded to 15 significant digits, the grid point a user would type: -0.3:0.3:5 gives 0.15,
+  // not lo + 3 step = 0.14999999999999997 (a change below 1e-15 relative).
+  const long double t = static_cast<long double>(i) / static_cast<long double>(n - 1);
+  const auto raw = static_cast<double>(static_cast<long double>(lo) + (static_cast<long double>(hi) - lo) * t);
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, raw, std::chars_format::general, 15);
+  double out = raw;
+  if (ec == std::errc()) std::from_chars(buf, end, out);
+  // A grid too fine for 15 digits keeps the unrounded point.
+  const double step = std::abs(hi - lo) / static_cast<double>(n - 1);
+  return std::abs(out - raw) <= 1e-6 * step ? out : raw;
 }
 
 grid_axis parse_grid(std::string_view text) {

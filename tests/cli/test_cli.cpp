@@ -165,6 +165,18 @@ TEST(Cli, MapWritesCsvSummaryScriptAndPng) {
   std::size_t lines = 0;
   while (std::getline(csv, line)) ++lines;
   EXPECT_EQ(lines, 26u);
+  // One row against `primer solve` at the same point (shortest round-trip text on both sides).
+  const auto single = run("solve " + example("roll_yaw_time.yaml") + " --set x0=[0.15,0,-0.15,0] --json");
+  ASSERT_EQ(single.code, 0);
+  const std::string cost = nlohmann::json::parse(single.out)["cost"].dump();
+  std::ifstream again(dir / "map.csv");
+  bool found = false;
+  while (std::getline(again, line))
+    if (line.rfind("0.15,-0.15,optimal,", 0) == 0) {
+      found = true;
+      EXPECT_NE(line.find("," + cost + ","), std::string::npos) << cost << " in " << line;
+    }
+  EXPECT_TRUE(found);
   EXPECT_TRUE(fs::exists(dir / "map.gp"));
   EXPECT_TRUE(fs::exists(dir / "map.json"));
   if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {

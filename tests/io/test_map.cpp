@@ -69,8 +69,16 @@ TEST(Map, GridParsesKeyRangeAndCount) {
   EXPECT_EQ(g.n, 7u);
   EXPECT_EQ(g.value(0), -0.3);
   EXPECT_EQ(g.value(6), 0.3);  // the last point is HI exactly
-  EXPECT_TRUE(primer::test::near(g.value(3), 0.0, 0.0, 1e-16));
-  EXPECT_TRUE(primer::test::near(g.value(1), -0.2, 1e-15));
+  // Interior points are the decimals a user would type (rounded to 15 digits), symmetric about 0.
+  EXPECT_EQ(g.value(3), 0.0);
+  EXPECT_EQ(g.value(1), -0.2);
+  EXPECT_EQ(g.value(5), 0.2);
+  EXPECT_EQ(io::parse_grid("a=-0.3:0.3:5").value(3), 0.15);
+  EXPECT_EQ(io::parse_grid("a=0.05:0.3:6").value(2), 0.15);
+  const auto fine = io::parse_grid("a=1:1.000000000000001:5");  // finer than 15 digits: not rounded
+  for (std::size_t i = 1; i < 5; ++i) EXPECT_LT(fine.value(i - 1), fine.value(i)) << i;
+  const auto third = io::parse_grid("a=0:1:4");
+  EXPECT_TRUE(primer::test::near(third.value(1), 1.0 / 3.0, 1e-15));
   const auto t = io::parse_grid("T=2:1e0:2");  // descending and exponent forms
   EXPECT_EQ(t.lo, 2.0);
   EXPECT_EQ(t.hi, 1.0);
@@ -150,8 +158,8 @@ TEST(Map, CsvOfAPitchMapMatchesIndividualSolves) {
       const auto& row = rows[1 + i * 3 + j];  // first key slowest
       ASSERT_EQ(row.size(), h.size());
       const double x5 = x5s[i], x6 = x6s[j];
-      EXPECT_TRUE(primer::test::near(to_double(row[0]), x5, 0.0, 1e-16)) << row[0];
-      EXPECT_TRUE(primer::test::near(to_double(row[1]), x6, 1e-15, 1e-16)) << row[1];
+      EXPECT_EQ(to_double(row[0]), x5) << row[0];
+      EXPECT_EQ(to_double(row[1]), x6) << row[1];
       auto single = doc;
       single["x0"] = {to_double(row[0]), to_double(row[1])};
       const auto s = primer::solve_problem(single);
@@ -167,6 +175,21 @@ TEST(Map, CsvOfAPitchMapMatchesIndividualSolves) {
                        : sigma < 0 ? -x6 + std::sqrt(2 * x6 * x6 - 4 * x5) : std::abs(x6);
       EXPECT_TRUE(primer::test::near(to_double(row[column(h, "cost")]), t, 1e-13, 1e-15)) << x5 << " " << x6;
     }
+}
+
+// With c = 0 (eq. 1.9 without gyroscopic coupling) roll and yaw are two double integrators: the
+// least settling time is the slower axis', 2 sqrt(|x|) from rest (eq. 1.20 with x6 = 0), and the
+// faster axis waits. A map over x1^0 and x3^0 (key paths x0[0], x0[2]) against that formula.
+TEST(Map, UncoupledRollYawMapIsTheSlowerDoubleIntegrator) {
+  auto doc = io::load_problem_file(example("roll_yaw_time.yaml"));
+  io::apply_override(doc, "c=0");
+  const auto r = io::run_map(doc, {io::parse_grid("x0[0]=-0.3:0.2:5"), io::parse_grid("x0[2]=-0.1:0.3:5")});
+  ASSERT_EQ(r.points.size(), 25u);
+  for (const auto& p : r.points) {
+    ASSERT_EQ(p.status, "optimal") << p.message;
+    const double t = std::max(2 * std::sqrt(std::abs(p.at[0])), 2 * std::sqrt(std::abs(p.at[1])));
+    EXPECT_TRUE(primer::test::near(p.cost, t, 1e-14)) << p.at[0] << " " << p.at[1];
+  }
 }
 
 TEST(Map, OrderIsTheGridOrderWhateverTheThreadCount) {

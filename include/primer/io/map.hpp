@@ -3,7 +3,8 @@
 // parallel, and write the result as CSV, a JSON summary and a gnuplot script (and PNG).
 //
 // Grid syntax (`primer map --grid`): KEY=LO:HI:N, N >= 2 points from LO to HI inclusive,
-// value_i = LO + (HI - LO) i / (N - 1) (the last point is HI exactly). KEY is a key path:
+// value_i = LO + (HI - LO) i / (N - 1), rounded to 15 significant digits so that -0.3:0.3:5 gives
+// 0.15 rather than 0.14999999999999997 (LO and HI are exact). KEY is a key path:
 //   name            a top-level key (T, c)
 //   a.b             a key of a nested mapping (as in --set)
 //   x0[2]           element 2 (0-based) of a list: x0[0] is the seed's x1^0, x0[2] is x3^0
