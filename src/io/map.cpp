@@ -393,7 +393,8 @@ std::string map_gnuplot_script(const map_result& r, const std::string& title) {
 
   if (r.axes.size() == 1) {
     gp << "$data << EOD\n";
-    for (const auto& p : r.points) gp << p.at[0] << " " << (std::isfinite(p.cost) ? number_text(p.cost) : "NaN") << " " << category(p) << "\n";
+    for (const auto& p : r.points)
+      gp << number_text(p.at[0]) << " " << (std::isfinite(p.cost) ? number_text(p.cost) : "NaN") << " " << category(p) << "\n";
     gp << "EOD\nset xlabel " << gp_quote(ax.key) << "\nset ylabel 'cost'\nset grid\nset key outside right\n"
        << "plot $data using 1:2 with lines lc rgb 'black' title 'cost'";
     for (std::size_t k = 0; k < modes.size(); ++k)
