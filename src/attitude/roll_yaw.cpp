@@ -602,35 +602,42 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     return finish();
   }
 
-  // Exact: Newton on p0 from the decoupled guess; then continuation in c from 0; then the engine.
+  // Exact: Newton on p0 from the decoupled guess; then continuation in c from 0; then the singular
+  // optimum; then the engine.
   bool ok = false;
-  Eigen::Vector4d p0 = decoupled_fuel_costate(x0, c, T, 2);
-  auto attempt = [&](const roll_yaw_jets& m, Eigen::Vector4d& p) {
-    const auto r = solve::shoot_costate(m, x0, T, on_off, p, costate_cells(m.c, T));
+  auto attempt = [&](double cc, double TT, Eigen::Vector4d& p) {
+    const auto r = solve::shoot_costate(roll_yaw_jets{cc}, x0, TT, on_off, p, costate_cells(cc, TT));
     s.summary.iterations += r.iterations;
     s.summary.residual_norm = r.miss;
     return r.converged;
   };
-  ok = attempt(dyn, p0);
-  std::string path = "Newton on p0 from the decoupled c = 0 solution";
-  if (!ok && c > 0.0) {
-    p0 = decoupled_fuel_costate(x0, 0.0, T, 0);
+  // Carries a solved p from parameter 0 to 1 of solve_at(lambda, p), with step control.
+  auto march = [](const auto& solve_at, Eigen::Vector4d& p) {
     double done = 0.0, step = 0.25;
-    ok = attempt(roll_yaw_jets{0.0}, p0);
-    while (ok && done < 1.0 && step > 1e-4) {
+    while (done < 1.0 && step > 1e-4) {
       const double next = std::min(1.0, done + step);
-      Eigen::Vector4d trial = p0;
-      if (attempt(roll_yaw_jets{next * c}, trial)) {
-        p0 = trial;
+      Eigen::Vector4d trial = p;
+      if (solve_at(next, trial)) {
+        p = trial;
         done = next;
         step *= 2;
       } else {
         step *= 0.5;
       }
     }
-    ok = ok && done == 1.0;
-    path = "Newton on p0, continued in c from the decoupled c = 0 solution";
-  }
+    return done == 1.0;
+  };
+  // At T' (<= T): direct, then continued in c.
+  auto solve_at_duration = [&](double TT, Eigen::Vector4d& p) {
+    p = decoupled_fuel_costate(x0, c, TT, 2);
+    if (attempt(c, TT, p)) return true;
+    if (!(c > 0.0)) return false;
+    p = decoupled_fuel_costate(x0, 0.0, TT, 0);
+    return attempt(0.0, TT, p) && march([&](double l, Eigen::Vector4d& q) { return attempt(l * c, TT, q); }, p);
+  };
+  Eigen::Vector4d p0;
+  ok = solve_at_duration(T, p0);
+  std::string path = "Newton on p0 from the decoupled c = 0 solution (continued in c if needed)";
   if (ok) ok = certify_fuel(dyn, x0, p0, T, s);
   if (!ok && singular_fuel(dyn, x0, T, s)) {
     ok = true;
@@ -643,13 +650,16 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     s.summary.iterations += engine.summary.iterations;
     if (engine.summary.status == solve::status::optimal) {
       p0 = engine.costate0;
-      ok = attempt(dyn, p0) && certify_fuel(dyn, x0, p0, T, s);
+      ok = attempt(c, T, p0) && certify_fuel(dyn, x0, p0, T, s);
     }
     path = "the generic engine, polished by Newton on p0";
     if (!ok) {
       s.summary.status = solve::status::not_converged;
+      const double bound = std::abs(x0(1) - c * x0(2)) + std::abs(x0(3) + c * x0(0));
       s.summary.reason = "no certified fuel-optimal control found (Newton on p0 from the decoupled solution, "
-                         "continuation in c, and the generic engine: " + engine.summary.reason + ")";
+                         "continuation in c, the one-burn-per-channel singular control, and the generic engine: " +
+                         engine.summary.reason + "); every control needs fuel >= |x2 - c x3| + |x4 + c x1| = " +
+                         format_number(bound) + ", which the optimum attains on long manoeuvres (measured at c T = 2 and 3 for the seed's Fig. 1.14 state: a singular optimum)";
       return finish();
     }
   }
