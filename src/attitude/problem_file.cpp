@@ -50,6 +50,15 @@ namespace {
 
 const char* units = "normalised: tau = t / t_m, t_m = sqrt(A / M0); u = M / M0; c = t_m Omega (eq. 1.8)";
 
+// Records a solve's outcome in r: its summary, and its cost when optimal (NaN otherwise).
+// Returns whether it is optimal.
+bool record_outcome(io::report& r, const solve::summary& sm, double cost) {
+  r.summary = sm;
+  const bool solved = sm.status == solve::status::optimal;
+  r.cost = solved ? cost : std::numeric_limits<double>::quiet_NaN();
+  return solved;
+}
+
 void pmp_checks(io::report& r, double terminal_miss) {
   r.fields["pmp_checks"] = {{"terminal_miss", terminal_miss},
                             {"switching_residual", r.summary.switching_residual},
@@ -76,9 +85,7 @@ io::report pitch_report(const std::string& crit, const std::string& meth, const 
                                                   : pitch_fuel_optimal(x0[0], x0[1], T);
   io::report r;
   r.problem = "attitude";
-  r.summary = s.summary;
-  const bool solved = s.summary.status == solve::status::optimal;
-  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  const bool solved = record_outcome(r, s.summary, s.cost);
   warn_large_angles(r, x0, {0}, {"x5"});
   r.fields = {{"actuator", "jets"}, {"axes", "pitch"}, {"criterion", crit}, {"method", meth}, {"x0", x0}};
   if (c == criterion::fuel) r.fields["T"] = T;
@@ -127,9 +134,7 @@ io::report roll_yaw_report(const std::string& crit, const std::string& meth, con
                                                          : roll_yaw_time_optimal(x0, c, m));
   io::report r;
   r.problem = "attitude";
-  r.summary = s.summary;
-  const bool solved = s.summary.status == solve::status::optimal;
-  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  const bool solved = record_outcome(r, s.summary, s.cost);
   warn_large_angles(r, x0v, {0, 2}, {"x1", "x3"});
   r.fields = {{"actuator", "jets"}, {"axes", "roll_yaw"}, {"criterion", crit}, {"method", meth},
               {"model", model},     {"c", c},             {"x0", x0v},       {"units", units}};
@@ -167,9 +172,7 @@ io::report wheels_pitch_report(const std::string& crit, const std::string& meth,
                                            : wheels_pitch_time_optimal(x0[0], x0[1], k, m);
   io::report r;
   r.problem = "attitude";
-  r.summary = s.summary;
-  const bool solved = s.summary.status == solve::status::optimal;
-  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  const bool solved = record_outcome(r, s.summary, s.cost);
   warn_large_angles(r, x0, {0}, {"x5"});
   r.fields = {{"actuator", "wheels"}, {"axes", "pitch"}, {"criterion", crit}, {"method", meth},
               {"model", model},       {"k", k},         {"x0", x0},
@@ -222,9 +225,7 @@ io::report wheels_roll_yaw_report(const std::string& crit, const std::string& me
                               "x2 = c x3 and x4 = -c x1, got initial body rates (" + format_number(b(0)) + ", " +
                               format_number(b(1)) + ")");
     const auto s = wheels_min_energy(Eigen::Vector2d(x0(0), x0(2)), T, k, c, m);
-    r.summary = s.summary;
-    const bool ok = s.summary.status == solve::status::optimal;
-    r.cost = ok ? s.energy : std::numeric_limits<double>::quiet_NaN();
+    const bool ok = record_outcome(r, s.summary, s.energy);
     r.fields["T"] = T;
     if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
     if (!ok) return r;
@@ -245,9 +246,7 @@ io::report wheels_roll_yaw_report(const std::string& crit, const std::string& me
     return r;
   }
   const auto s = meth == "shooting" ? wheels_time_optimal_shooting(x0, k, c) : wheels_time_optimal(x0, k, c, m);
-  r.summary = s.summary;
-  const bool ok = s.summary.status == solve::status::optimal;
-  r.cost = ok ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  const bool ok = record_outcome(r, s.summary, s.cost);
   if (!ok) return r;
   io::json arcs = io::json::array();
   for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
@@ -286,9 +285,7 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
     cl.sample_period = o.sample_period;
     cl.plant.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
     const auto res = closed_loop_time_optimal(o.body, x0, cl);
-    r.summary = res.summary;
-    const bool ok = res.summary.status == solve::status::optimal;
-    r.cost = ok ? res.time : std::numeric_limits<double>::quiet_NaN();
+    record_outcome(r, res.summary, res.time);
     r.fields["sample_period"] = o.sample_period;
     r.fields["settling_time"] = res.time;
     r.fields["fuel"] = res.fuel;
