@@ -248,14 +248,14 @@ pitch_solution pitch_shooting(criterion c, double x5, double x6, double T) {
   fill_figures(s);
   if (c == criterion::fuel) s.settling_time = r.solution.tf;
   s.cost = c == criterion::time ? s.settling_time : s.fuel;
-  double first = 0.0;
-  for (const auto& arc : s.arcs)
-    if (arc.u != 0.0) {
-      first = arc.u;
-      break;
-    }
-  s.mode = first < 0 ? "I" : "II";
+  s.mode = pitch_mode_label(s.arcs);
   return s;
+}
+
+std::string pitch_mode_label(const std::vector<control_arc>& arcs) {
+  for (const auto& arc : arcs)
+    if (arc.u != 0.0) return arc.u < 0 ? "I" : "II";
+  return "II";
 }
 
 Eigen::Vector2d pitch_apply(double x5, double x6, const std::vector<control_arc>& arcs) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "primer/attitude/elliptic.hpp"
 #include "primer/attitude/nonlinear.hpp"
 #include "primer/attitude/pitch.hpp"
 #include "primer/attitude/roll_yaw.hpp"
@@ -18,7 +19,8 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 const std::vector<std::string> accepted_keys = {
     "problem", "actuator", "axes", "criterion", "x0",          "T",       "c",           "k",
-    "method",  "model",    "plant", "loop",     "sample_period", "inertia", "eccentricity", "gravity_gradient"};
+    "method",  "model",    "plant", "loop",     "sample_period", "inertia", "eccentricity", "gravity_gradient",
+    "orbit_rate", "perigee_time"};
 
 // Pitch response sampled along the arcs (both sides of every switch), exact.
 io::table trajectory(double x5, double x6, const std::vector<control_arc>& arcs) {
@@ -77,6 +79,19 @@ void warn_large_angles(io::report& r, const std::vector<double>& x0, std::initia
   }
 }
 
+// The figures of a solved pitch manoeuvre.
+void pitch_fields(io::report& r, const pitch_solution& s, double terminal_miss) {
+  io::json arcs = io::json::array();
+  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u3", a.u}});
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["fuel"] = s.fuel;
+  r.fields["switch_times"] = s.switch_times;
+  r.fields["arcs"] = arcs;
+  r.fields["terminal_miss"] = terminal_miss;
+  pmp_checks(r, terminal_miss);
+}
+
 io::report pitch_report(const std::string& crit, const std::string& meth, const std::vector<double>& x0,
                         double T) {
   const criterion c = crit == "time" ? criterion::time : criterion::fuel;
@@ -92,14 +107,7 @@ io::report pitch_report(const std::string& crit, const std::string& meth, const 
   r.fields["min_settling_time"] = s.min_settling_time;
   r.fields["units"] = units;
   if (!solved) return r;
-  io::json arcs = io::json::array();
-  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u3", a.u}});
-  r.fields["mode"] = s.mode;
-  r.fields["settling_time"] = s.settling_time;
-  r.fields["fuel"] = s.fuel;
-  r.fields["switch_times"] = s.switch_times;
-  r.fields["arcs"] = arcs;
-  pmp_checks(r, pitch_apply(x0[0], x0[1], s.arcs).norm());
+  pitch_fields(r, s, pitch_apply(x0[0], x0[1], s.arcs).norm());
   r.tables.push_back(trajectory(x0[0], x0[1], s.arcs));
   return r;
 }
@@ -123,6 +131,20 @@ io::table roll_yaw_trajectory(double c, const Eigen::Vector4d& x0, const std::ve
   return t;
 }
 
+// The figures of a solved roll/yaw manoeuvre.
+void roll_yaw_fields(io::report& r, const roll_yaw_solution& s) {
+  io::json arcs = io::json::array();
+  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["fuel"] = s.fuel;
+  r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}};
+  r.fields["arcs"] = arcs;
+  r.fields["terminal_miss"] = s.terminal_miss;
+  pmp_checks(r, s.terminal_miss);
+  r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
+}
+
 io::report roll_yaw_report(const std::string& crit, const std::string& meth, const std::string& model,
                            const std::vector<double>& x0v, double c, double T) {
   const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
@@ -143,16 +165,7 @@ io::report roll_yaw_report(const std::string& crit, const std::string& meth, con
     if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
   }
   if (!solved) return r;
-  io::json arcs = io::json::array();
-  for (const auto& a : s.arcs) arcs.push_back({{"duration", a.duration}, {"u1", a.u(0)}, {"u2", a.u(1)}});
-  r.fields["mode"] = s.mode;
-  r.fields["settling_time"] = s.settling_time;
-  r.fields["fuel"] = s.fuel;
-  r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}};
-  r.fields["arcs"] = arcs;
-  r.fields["terminal_miss"] = s.terminal_miss;
-  pmp_checks(r, s.terminal_miss);
-  r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
+  roll_yaw_fields(r, s);
   if (fuel && meth != "shooting" && model == "exact") {
     r.fields["pmp_checks"]["duality_gap"] = s.duality_gap;
     r.fields["singular"] = s.singular;
@@ -258,6 +271,72 @@ io::report wheels_roll_yaw_report(const std::string& crit, const std::string& me
   r.fields["terminal_miss"] = s.terminal_miss;
   r.fields["costate0"] = std::vector<double>(s.costate0.data(), s.costate0.data() + 4);
   pmp_checks(r, s.terminal_miss);
+  return r;
+}
+
+// Jets pitch or roll/yaw on the time-varying linear plant of section 1.7 (elliptic.hpp): an
+// elliptic orbit (eq. 1.36 or the Kepler rate), a general inertia or the gravity gradient. model
+// exact: the time-varying optimum; model seed: the seed's replacement (constant c = c(0), A = B = C),
+// whose terminal_miss is its miss on the time-varying plant. Both carry the other in `constant_rate`
+// or `time_varying`.
+io::report elliptic_report(const std::string& axes, const std::string& crit, const std::string& model,
+                           const elliptic_plant& plant, const std::vector<double>& x0v, double T) {
+  const bool fuel = crit == "fuel", seed = model == "seed";
+  io::report r;
+  r.problem = "attitude";
+  const auto& o = plant.body.orbit;
+  auto comparison = [](const solve::summary& sm, double settling, double fuel_used, const std::string& mode,
+                       double miss) {
+    io::json j = {{"status", solve::to_string(sm.status)}};
+    if (sm.status != solve::status::optimal) {
+      j["reason"] = sm.reason;
+      return j;
+    }
+    j.update({{"settling_time", settling}, {"fuel", fuel_used}, {"mode", mode}, {"terminal_miss", miss}});
+    return j;
+  };
+  if (axes == "pitch") {
+    const Eigen::Vector2d x0(x0v[0], x0v[1]);
+    const auto e = fuel ? elliptic_pitch_fuel_optimal(plant, x0, T) : elliptic_pitch_time_optimal(plant, x0);
+    const pitch_solution& s = seed ? e.constant_rate : e.exact;
+    const pitch_solution& other = seed ? e.exact : e.constant_rate;
+    const double miss = elliptic_pitch_apply(plant, x0, s.arcs).norm();
+    const double other_miss = seed ? elliptic_pitch_apply(plant, x0, other.arcs).norm() : e.constant_rate_miss;
+    const bool solved = record_outcome(r, s.summary, s.cost);
+    if (solved) pitch_fields(r, s, miss);
+    r.fields[seed ? "time_varying" : "constant_rate"] =
+        comparison(other.summary, other.settling_time, other.fuel, other.mode, other_miss);
+    if (s.min_settling_time > 0.0 && fuel) r.fields["min_settling_time"] = s.min_settling_time;
+    r.fields["departure_rate"] = e.departure_rate;
+  } else {
+    const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
+    const auto e = fuel ? elliptic_roll_yaw_fuel_optimal(plant, x0, T) : elliptic_roll_yaw_time_optimal(plant, x0);
+    const roll_yaw_solution& s = seed ? e.constant_rate : e.exact;
+    const roll_yaw_solution& other = seed ? e.exact : e.constant_rate;
+    const double other_miss = seed ? other.terminal_miss : e.constant_rate_miss;
+    const bool solved = record_outcome(r, s.summary, s.cost);
+    if (solved) {
+      roll_yaw_fields(r, s);
+      if (seed) {
+        r.fields["terminal_miss"] = e.constant_rate_miss;
+        pmp_checks(r, e.constant_rate_miss);
+      }
+    }
+    r.fields[seed ? "time_varying" : "constant_rate"] =
+        comparison(other.summary, other.settling_time, other.fuel, other.mode, other_miss);
+    if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;
+    r.fields["departure_rate"] = e.departure_rate;
+  }
+  warn_large_angles(r, x0v, axes == "pitch" ? std::initializer_list<int>{0} : std::initializer_list<int>{0, 2},
+                    axes == "pitch" ? std::initializer_list<const char*>{"x5"}
+                                    : std::initializer_list<const char*>{"x1", "x3"});
+  const char* rate = o.model == orbit_rate_model::seed ? "seed" : "kepler";
+  r.fields.update({{"actuator", "jets"}, {"axes", axes}, {"criterion", crit}, {"model", model},
+                   {"plant", "linear, time-varying"}, {"c", o.c}, {"x0", x0v}, {"units", units},
+                   {"eccentricity", o.eccentricity}, {"orbit_rate", rate}, {"perigee_time", o.perigee_time},
+                   {"inertia_ratios", {plant.body.inertia_b, plant.body.inertia_c}},
+                   {"gravity_gradient", plant.body.gravity_gradient}});
+  if (fuel) r.fields["T"] = T;
   return r;
 }
 
@@ -371,10 +450,43 @@ io::report solve_file(const io::json& doc) {
     if (keys.has(key) && !applies)
       throw input_error(key, "attitude: '" + key + "' applies only to " + where);
   };
-  only("c", axes != "pitch", "axes: roll_yaw or all (the pitch axis, eq. 1.10, does not depend on it)");
+  // Jets on an elliptic orbit, with a general inertia or the gravity gradient: the time-varying
+  // linear plant (section 1.7, elliptic.hpp) for pitch and roll/yaw.
+  const bool time_varying = !wheels && axes != "all" &&
+                            (keys.has("eccentricity") || keys.has("inertia") || keys.has("gravity_gradient"));
+  only("c", axes != "pitch" || time_varying,
+       "axes: roll_yaw or all (the pitch axis, eq. 1.10, does not depend on it on a circular orbit)");
   only("k", wheels, "actuator: wheels (the motor damping of eq. 2.6)");
-  for (const char* key : {"plant", "loop", "sample_period", "inertia", "eccentricity", "gravity_gradient"})
+  for (const char* key : {"plant", "loop", "sample_period"})
     only(key, axes == "all", "axes: all (the six-state nonlinear plant of eq. 1.6)");
+  for (const char* key : {"inertia", "eccentricity", "gravity_gradient", "orbit_rate", "perigee_time"})
+    only(key, !wheels, "actuator: jets (the rigid body and its orbit, eqs. 1.6-1.7 and 1.36)");
+  for (const char* key : {"orbit_rate", "perigee_time"})
+    only(key, keys.has("eccentricity"), "an elliptic orbit (with 'eccentricity')");
+  // The rigid body and its orbit (nonlinear.hpp): inertia [A, B, C], gravity gradient, eccentricity.
+  auto read_body = [&](double c) {
+    rigid_body body;
+    const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
+    // Principal moments of a rigid body obey the triangle inequalities.
+    for (int i = 0; i < 3; ++i)
+      if (inertia[i] > inertia[(i + 1) % 3] + inertia[(i + 2) % 3])
+        throw input_error("inertia", "attitude: 'inertia' [A, B, C] must satisfy the triangle inequalities of "
+                                     "principal moments (each <= the sum of the other two), got [" +
+                                         format_number(inertia[0]) + ", " + format_number(inertia[1]) + ", " +
+                                         format_number(inertia[2]) + "]");
+    body.inertia_b = inertia[1] / inertia[0];
+    body.inertia_c = inertia[2] / inertia[0];
+    body.gravity_gradient = keys.flag("gravity_gradient", false);
+    body.orbit.c = c;
+    const bool seed_rate = keys.choice("orbit_rate", {"kepler", "seed"}, "kepler") == "seed";
+    body.orbit.eccentricity = keys.number("eccentricity", 0.0, seed_rate ? 0.49 : 0.99, 0.0);
+    body.orbit.perigee_time = keys.number("perigee_time", -inf, inf, 0.0);
+    body.orbit.model = body.orbit.eccentricity == 0.0 ? orbit_rate_model::circular
+                       : seed_rate                    ? orbit_rate_model::seed
+                                                      : orbit_rate_model::kepler;
+    body.validate();
+    return body;
+  };
   if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   if (wheels) {
     const double k = keys.number("k", 1e-6, 1e3, 1.0);
@@ -396,23 +508,18 @@ io::report solve_file(const io::json& doc) {
     if (meth != "closed_form" || model != "exact")
       throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "
                                   "model: exact)");
-    const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
-    // Principal moments of a rigid body obey the triangle inequalities.
-    for (int i = 0; i < 3; ++i)
-      if (inertia[i] > inertia[(i + 1) % 3] + inertia[(i + 2) % 3])
-        throw input_error("inertia", "attitude: 'inertia' [A, B, C] must satisfy the triangle inequalities of "
-                                     "principal moments (each <= the sum of the other two), got [" +
-                                         format_number(inertia[0]) + ", " + format_number(inertia[1]) + ", " +
-                                         format_number(inertia[2]) + "]");
-    o.body.inertia_b = inertia[1] / inertia[0];
-    o.body.inertia_c = inertia[2] / inertia[0];
-    o.body.gravity_gradient = keys.flag("gravity_gradient", false);
-    o.body.orbit.c = o.c;
-    o.body.orbit.eccentricity = keys.number("eccentricity", 0.0, 0.99, 0.0);
-    o.body.orbit.model = o.body.orbit.eccentricity > 0.0 ? orbit_rate_model::kepler : orbit_rate_model::circular;
-    o.body.validate();
+    o.body = read_body(o.c);
     keys.finish(accepted_keys);
     return six_axis_report(o, x0);
+  }
+  if (time_varying) {
+    if (meth != "closed_form")
+      throw input_error("method", "attitude: the time-varying plant (eccentricity, inertia or gravity_gradient "
+                                  "given) is solved by shooting from the constant-rate solution; leave 'method' out");
+    elliptic_plant plant;
+    plant.body = read_body(keys.number("c", 0.0, 10.0, 0.1));
+    keys.finish(accepted_keys);
+    return elliptic_report(axes, crit, model, plant, x0, T);
   }
   const double c = axes == "roll_yaw" ? keys.number("c", 0.0, 10.0, 0.1) : 0.0;
   keys.finish(accepted_keys);
@@ -488,6 +595,20 @@ std::vector<std::vector<std::string>> demo_rows() {
          m == roll_yaw_model::exact ? "exact" : "seed, Appendix II.1", "(0.074, 0.013, 0.134, -0.007)", "-",
          w.summary, w.cost, "mode " + w.mode + ", exact-model miss " + fmt(w.terminal_miss, "%.1e"));
   }
+  // Section 1.7: an elliptic orbit (e = 0.2, Kepler rate, mean c = 0.3), the time-varying optimum
+  // beside the seed's constant-rate replacement.
+  elliptic_plant ell;
+  ell.body.orbit = {orbit_rate_model::kepler, 0.3, 0.2, 4.0};
+  const auto et = elliptic_roll_yaw_time_optimal(ell, Eigen::Vector4d(0.087, 0.0, 0.099, 0.0));
+  push("roll/yaw on an elliptic orbit, time-optimal (e = 0.2, c = 0.3)", "exact, time-varying (shooting)",
+       "(0.087, 0, 0.099, 0)", "-", et.exact.summary, et.exact.cost,
+       "mode " + et.exact.mode + "; constant-rate replacement " + fmt(et.constant_rate.settling_time, "%.6f") +
+           ", its miss on the time-varying plant " + fmt(et.constant_rate_miss, "%.2e"));
+  const auto ef = elliptic_pitch_fuel_optimal(ell, Eigen::Vector2d(0.2, -0.05), 1.5);
+  push("pitch on an elliptic orbit, fuel-optimal (e = 0.2, c = 0.3)", "exact, time-varying (shooting)",
+       "(0.2, -0.05)", "1.5", ef.exact.summary, ef.exact.cost,
+       "constant-rate replacement fuel " + fmt(ef.constant_rate.fuel, "%.6f") + ", its miss " +
+           fmt(ef.constant_rate_miss, "%.2e"));
   // The nonlinear plant (eqs. 1.4, 1.6): Fig. 1.9's x0 with the linear time-optimal control, open
   // and closed loop.
   vec6 x9;

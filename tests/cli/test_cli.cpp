@@ -158,6 +158,36 @@ TEST(Cli, WheelsAndPlantKeysAreCheckedAndNamed) {
   EXPECT_LT(j["terminal_miss"].get<double>(), 0.05);
 }
 
+// Section 1.7: the time-varying plant, its keys, and the seed's constant-rate replacement beside it.
+TEST(Cli, EllipticOrbitReportsTheConstantRateReplacement) {
+  auto field = [&](const std::string& args) {
+    const auto r = run("solve " + args + " --json");
+    EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+    return nlohmann::json::parse(r.out).value("field", std::string());
+  };
+  EXPECT_EQ(field(example("roll_yaw_time.yaml") + " --set orbit_rate=seed"), "orbit_rate");
+  EXPECT_EQ(field(example("pitch_time.yaml") + " --set c=0.2"), "c");
+  EXPECT_EQ(field(example("roll_yaw_time_elliptic.yaml") + " --set method=shooting"), "method");
+  EXPECT_EQ(field(example("roll_yaw_time_elliptic.yaml") + " --set orbit_rate=seed --set eccentricity=0.6"),
+            "eccentricity");
+  EXPECT_EQ(field(example("wheels_pitch_time.yaml") + " --set eccentricity=0.1"), "eccentricity");
+  const auto exact = run("solve " + example("roll_yaw_time_elliptic.yaml") + " --json");
+  ASSERT_EQ(exact.code, 0) << exact.out;
+  const auto je = nlohmann::json::parse(exact.out);
+  EXPECT_LE(je["terminal_miss"].get<double>(), 1e-10);
+  const double replacement_miss = je["constant_rate"]["terminal_miss"].get<double>();
+  EXPECT_GT(replacement_miss, 1e-6);
+  const auto seed = run("solve " + example("roll_yaw_time_elliptic.yaml") + " --set model=seed --json");
+  ASSERT_EQ(seed.code, 0) << seed.out;
+  const auto js = nlohmann::json::parse(seed.out);
+  EXPECT_TRUE(near(js["terminal_miss"].get<double>(), replacement_miss, 1e-12));
+  EXPECT_TRUE(near(js["time_varying"]["settling_time"].get<double>(), je["settling_time"].get<double>(), 1e-12));
+  // Infeasible below the time-varying plant's minimum settling time, which the message states.
+  const auto inf = run("solve " + example("pitch_fuel_elliptic.yaml") + " --set T=0.5 --json");
+  EXPECT_EQ(inf.code, 3) << inf.out;
+  EXPECT_NE(inf.out.find("minimum settling time"), std::string::npos) << inf.out;
+}
+
 TEST(Cli, EveryAttitudeExampleSolves) {
   for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/attitude")) {
     const auto r = run("solve " + e.path().string() + " --json");

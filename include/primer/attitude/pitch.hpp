@@ -64,6 +64,9 @@ double pitch_min_settling_time(double x5, double x6);
 // Time-optimal closed form, eqs. (1.18)-(1.20).
 pitch_solution pitch_time_optimal(double x5, double x6);
 
+// Table 1.1's label by the first burn: Mode I starts with u3 = -1 (eq. 1.19), Mode II with +1.
+std::string pitch_mode_label(const std::vector<control_arc>& arcs);
+
 // Fuel-optimal closed form for settling time T (any x0): eqs. (1.30)-(1.34) and their general-x6
 // extension. T below the minimum settling time gives status infeasible, with the minimum stated.
 pitch_solution pitch_fuel_optimal(double x5, double x6, double T);

@@ -27,8 +27,9 @@
 // Other free-T problems (a smooth cost) run stages 1, 2 and 4 on the free-T problem itself.
 //
 // Not covered: singular arcs (the propagation stops with `sliding`, which the shooting counts as a
-// failed evaluation, so the solve ends not_converged),
-// and the Hamiltonian-drift check assumes an autonomous problem (H constant along extremals).
+// failed evaluation, so the solve ends not_converged). Non-autonomous problems are: the free-T
+// condition is H(tf) = 0, and the Hamiltonian-drift check allows for dH/dt = dH/dt|explicit
+// (shooting.hpp evaluate()).
 #include <boost/math/tools/minima.hpp>
 
 #include <algorithm>

@@ -69,7 +69,7 @@ struct extremal {
   ode::hybrid_outcome<N2> flow;  // with dense segments
   double t0 = 0.0, tf = 0.0;
   double cost = 0.0;
-  double hamiltonian_drift = 0.0;
+  double hamiltonian_drift = 0.0;  // max |H(t) - H(t0) - int_t0^t dH/ds|explicit ds|
   double hamiltonian = 0.0;  // H(t0)
   double max_condition_violation = 0.0;
   double switching_residual = 0.0;
@@ -210,11 +210,15 @@ class shooting {
     const int mode0 = e.flow.segments.front().mode;
     e.hamiltonian = m_sys.hamiltonian(mode0, m_bc.t0, z0);
     boost::math::quadrature::gauss<double, 10> gl;
+    // dH/dt = dH/dt|explicit along an extremal (zero for an autonomous problem, where H is
+    // constant): the drift checked is that of H(t) - int_t0^t dH/ds|explicit ds, the integral by the
+    // same Gauss-Legendre rule as the cost and the partial derivative by forward AD in t.
+    double explicit_change = 0.0;
     for (const auto& seg : e.flow.segments) {
       const auto& tr = seg.trajectory;
       auto check = [&](double t, const mat<double, dim>& z) {
-        e.hamiltonian_drift =
-            std::max(e.hamiltonian_drift, std::abs(m_sys.hamiltonian(seg.mode, t, z) - e.hamiltonian));
+        e.hamiltonian_drift = std::max(
+            e.hamiltonian_drift, std::abs(m_sys.hamiltonian(seg.mode, t, z) - explicit_change - e.hamiltonian));
         e.max_condition_violation =
             std::max(e.max_condition_violation, m_sys.max_condition_violation(seg.mode, t, z));
       };
@@ -226,6 +230,12 @@ class shooting {
           return running_cost_at(seg.mode, t, z);
         };
         e.cost += gl.integrate(running_cost, st.t, st.t + st.h);
+        auto partial_t = [&](double t) {
+          using adt = Eigen::AutoDiffScalar<Eigen::Matrix<double, 1, 1>>;
+          const mat<adt, dim> z = tr.partial_step(st, t - st.t).template cast<adt>();
+          return m_sys.hamiltonian(seg.mode, adt(t, 1, 0), z).derivatives()(0);
+        };
+        explicit_change += gl.integrate(partial_t, st.t, st.t + st.h);
       }
       check(tr.t_end(), tr.x_end());
     }
