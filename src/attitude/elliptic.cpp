@@ -13,6 +13,8 @@
 #include "primer/solve/optimal_control.hpp"
 #include "primer/solve/shooting.hpp"
 
+#include <boost/math/tools/toms748_solve.hpp>
+
 namespace primer::attitude {
 
 namespace {
@@ -280,7 +282,57 @@ bool settle_fixed_time(Solution& s, const Solution& fastest, double T, bool& at_
   return false;
 }
 
+// The pitch needs no shooting when its costate is that of eq. (1.10): no gravity-gradient term.
+bool pitch_is_forced_double_integrator(const elliptic_plant& plant) {
+  return !plant.body.gravity_gradient || plant.body.inertia_b == 1.0;
+}
+
+// The unit-bound constant-rate state equivalent to x0 for arrival at T (elliptic.hpp).
+Eigen::Vector2d equivalent_pitch_state(const elliptic_plant& plant, const Eigen::Vector2d& x0, double T) {
+  const auto& o = plant.body.orbit;
+  const double c0 = o.at(0.0).rate, cT = o.at(T).rate, g = plant.body.inertia_c;
+  return g * Eigen::Vector2d(x0(0) + cT * T - orbit_rate_integral(o, T), x0(1) - cT + c0);
+}
+
+// The forced plant's time-optimal settling time: the first root of T_min(equivalent(T)) - T, by a
+// scan in steps of a tenth of the constant-rate minimum and of the orbit's time scale, then TOMS 748.
+std::optional<double> forced_pitch_min_time(const elliptic_plant& plant, const Eigen::Vector2d& x0) {
+  auto phi = [&](double T) {
+    const Eigen::Vector2d y = equivalent_pitch_state(plant, x0, T);
+    return pitch_min_settling_time(y(0), y(1)) - T;
+  };
+  const double t0 = pitch_min_settling_time(x0(0), x0(1));
+  const double h = std::max(1e-6, std::min(0.1 * t0, orbit_step(plant)));
+  double a = 0.0, fa = phi(0.0);
+  for (int k = 1; k <= 100000; ++k) {
+    const double b = k * h, fb = phi(b);
+    if (fb <= 0.0) {
+      if (fb == 0.0) return b;
+      boost::math::tools::eps_tolerance<double> tol(52);
+      std::uintmax_t it = 100;
+      const auto r = boost::math::tools::toms748_solve(phi, a, b, fa, fb, tol, it);
+      return r.second;  // the upper end: feasible
+    }
+    a = b;
+    fa = fb;
+  }
+  return std::nullopt;
+}
+
 }  // namespace
+
+double orbit_rate_integral(const orbit_motion& o, double T) {
+  const double c = o.c, e = o.eccentricity, tp = o.perigee_time;
+  switch (o.model) {
+    case orbit_rate_model::circular:
+      return c * T;
+    case orbit_rate_model::seed:  // eq. (1.36) integrated
+      return c * T + 2.0 * e * (std::sin(c * (T - tp)) - std::sin(-c * tp));
+    case orbit_rate_model::kepler:
+      return orbit::true_from_mean(c * (T - tp), e) - orbit::true_from_mean(-c * tp, e);
+  }
+  return c * T;
+}
 
 void elliptic_plant::validate() const {
   body.validate();
@@ -365,7 +417,8 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& 
   return out;
 }
 
-elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0) {
+elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0,
+                                                    method m) {
   plant.validate();
   validate_state(x0);
   elliptic_pitch_solution out;
@@ -376,6 +429,20 @@ elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant,
     return out;
   }
   out.constant_rate_miss = elliptic_pitch_apply(plant, x0, out.constant_rate.arcs).norm();
+  if (m == method::closed_form && pitch_is_forced_double_integrator(plant)) {
+    const auto start = std::chrono::steady_clock::now();
+    const auto T = forced_pitch_min_time(plant, x0);
+    if (T) {
+      const Eigen::Vector2d y = equivalent_pitch_state(plant, x0, *T);
+      out.exact = pitch_time_optimal(y(0), y(1));
+      out.exact.min_settling_time = out.exact.settling_time;
+      out.exact.summary.residual_norm = elliptic_pitch_apply(plant, x0, out.exact.arcs).norm();
+      out.exact.summary.reason = "closed form (eq. 1.20) from the equivalent constant-rate state at T = " +
+                                 format_number(*T) + " (first root of T_min(equivalent(T)) = T)";
+      out.exact.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return out;
+    }
+  }
   const auto r = shoot_time_varying<elliptic_pitch>(plant, x0, pitch_bang_bang, true,
                                                     out.constant_rate.settling_time,
                                                     pitch_time_costate(out.constant_rate.arcs));
@@ -385,7 +452,7 @@ elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant,
 }
 
 elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0,
-                                                    double T) {
+                                                    double T, method m) {
   plant.validate();
   validate_state(x0);
   validate_duration(T);
@@ -394,7 +461,32 @@ elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant,
   out.constant_rate = pitch_fuel_optimal(x0(0), x0(1), T);
   if (out.constant_rate.summary.status == solve::status::optimal)
     out.constant_rate_miss = elliptic_pitch_apply(plant, x0, out.constant_rate.arcs).norm();
-  const auto fastest = elliptic_pitch_time_optimal(plant, x0).exact;
+  const auto fastest = elliptic_pitch_time_optimal(plant, x0, m).exact;
+  if (m == method::closed_form && pitch_is_forced_double_integrator(plant) &&
+      fastest.summary.status == solve::status::optimal) {
+    const auto start = std::chrono::steady_clock::now();
+    const double Tmin = x0.isZero() ? 0.0 : fastest.settling_time;
+    const Eigen::Vector2d y = equivalent_pitch_state(plant, x0, T);
+    if (T < Tmin * (1.0 - 1e-12)) {
+      out.exact.summary.status = solve::status::infeasible;
+      out.exact.summary.reason = "T = " + format_number(T) + " is below the minimum settling time " +
+                                 format_number(Tmin) + " of the time-varying plant for this x0";
+    } else if (const double ty = pitch_min_settling_time(y(0), y(1)); ty > T * (1.0 + 1e-9)) {
+      // Reachable at Tmin but not at T: the jets cannot hold the pitch against the forcing -c'.
+      out.exact.summary.status = solve::status::infeasible;
+      out.exact.summary.reason = "T = " + format_number(T) + " is not reachable although above the minimum settling time " +
+                                 format_number(Tmin) + ": the orbit's angular acceleration c' exceeds what the jets can hold";
+    } else {
+      // At T within rounding of the minimum the equivalent problem is at its own minimum.
+      out.exact = pitch_fuel_optimal(y(0), y(1), std::max(T, ty));
+      out.exact.summary.residual_norm = elliptic_pitch_apply(plant, x0, out.exact.arcs).norm();
+      out.exact.summary.reason = "closed form (eqs. 1.30-1.34) from the equivalent constant-rate state";
+    }
+    out.exact.min_settling_time = Tmin;
+    out.exact.settling_time = T;
+    out.exact.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
   auto& s = out.exact;
   s.settling_time = T;
   if (x0.isZero() && plant.body.orbit.eccentricity == 0.0) {

@@ -320,6 +320,11 @@ TEST(EllipticPitch, TimeOptimalMatchesTheTrueAnomalyClosedForm) {
     EXPECT_TRUE(near(s.exact.arcs[1].duration, t2, 1e-9)) << e;
     EXPECT_GT(s.constant_rate_miss, 1e-6);
     EXPECT_LE(primer::attitude::elliptic_pitch_apply(p, x0, s.exact.arcs).norm(), 1e-10);
+    // The engine's shooting on the time-varying plant finds the same control.
+    const auto sh = att::elliptic_pitch_time_optimal(p, x0, att::method::shooting);
+    ASSERT_EQ(sh.exact.summary.status, status::optimal) << sh.exact.summary.reason;
+    EXPECT_LE(sh.exact.summary.hamiltonian_drift, 1e-10);
+    EXPECT_TRUE(near(sh.exact.settling_time, s.exact.settling_time, 1e-10));
   }
 }
 
@@ -338,5 +343,32 @@ TEST(EllipticPitch, FuelOptimalAgreesWithTheTranscription) {
     ASSERT_TRUE(lp.has_value());
     EXPECT_LE(s.exact.fuel, *lp + 1e-9);
     EXPECT_GE(s.exact.fuel, *lp - 1e-3 * *lp) << "LP " << *lp;
+    const auto sh = att::elliptic_pitch_fuel_optimal(p, x0, T, att::method::shooting);
+    ASSERT_EQ(sh.exact.summary.status, status::optimal) << sh.exact.summary.reason;
+    EXPECT_LE(sh.exact.summary.hamiltonian_drift, 1e-10);
+    EXPECT_TRUE(near(sh.exact.fuel, s.exact.fuel, 1e-9));
   }
+}
+
+// From the origin the forcing -c' still moves the pitch: holding it costs fuel, and the closed
+// form agrees with the transcription; with the gravity gradient on an asymmetric body the pitch
+// is a forced oscillator and the shooting path solves it.
+TEST(EllipticPitch, HoldingAgainstTheForcingAndTheGravityGradientCase) {
+  auto p = plant_of(att::orbit_rate_model::kepler, 0.3, 1.0, 0.5);
+  const auto hold = att::elliptic_pitch_fuel_optimal(p, Eigen::Vector2d::Zero(), 2.0);
+  ASSERT_EQ(hold.exact.summary.status, status::optimal) << hold.exact.summary.reason;
+  EXPECT_GT(hold.exact.fuel, 1e-3);
+  EXPECT_LE(primer::attitude::elliptic_pitch_apply(p, Eigen::Vector2d::Zero(), hold.exact.arcs).norm(), 1e-10);
+  const auto lp = fuel_lp(pitch_block(p), Eigen::Vector2d::Zero().eval(), 2.0, 2000);
+  ASSERT_TRUE(lp.has_value());
+  EXPECT_LE(hold.exact.fuel, *lp + 1e-9);
+  EXPECT_GE(hold.exact.fuel, *lp - 1e-3 * *lp);
+  p.body.inertia_b = 1.4;
+  p.body.gravity_gradient = true;
+  const Eigen::Vector2d x0(0.15, 0.0);
+  const auto t = att::elliptic_pitch_time_optimal(p, x0);
+  ASSERT_EQ(t.exact.summary.status, status::optimal) << t.exact.summary.reason;
+  EXPECT_LE(primer::attitude::elliptic_pitch_apply(p, x0, t.exact.arcs).norm(), 1e-10);
+  EXPECT_FALSE(fuel_lp(pitch_block(p), x0, t.exact.settling_time * (1 - 2e-3), 2000).has_value());
+  EXPECT_TRUE(fuel_lp(pitch_block(p), x0, t.exact.settling_time * (1 + 1e-2), 2000).has_value());
 }

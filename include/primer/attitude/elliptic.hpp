@@ -177,9 +177,22 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_time_optimal(const elliptic_plant& 
 // minimum settling time is infeasible, with the minimum stated.
 elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& plant, const Eigen::Vector4d& x0,
                                                           double T);
-elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0);
+// Pitch. Without the gravity gradient (or with B = A) the forced double integrator
+// x6' = -c' + u3 / g (g = C/A) has the same costate as eq. (1.10), and its final state is
+//     x6(T) = x6 - (c(T) - c(0)) + (1/g) int u,   x5(T) = x5 + x6 T - (theta(T) - c(0) T) + (1/g) int (T - s) u,
+// theta(T) = int_0^T c dtau (nu(T) - nu(0) for the Kepler rate). So reaching the origin at T is the
+// constant-rate problem from the equivalent state g (x5 + c(T) T - theta(T), x6 - c(T) + c(0)):
+// method closed_form solves the fuel problem by eqs. (1.30)-(1.34) from it, and the time problem at
+// the first T where the equivalent state's minimum settling time (eq. 1.20) is T (a scan, then
+// TOMS 748). method shooting (and any plant with the gravity gradient) uses the engine as for roll/yaw.
+elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0,
+                                                    method m = method::closed_form);
 elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0,
-                                                    double T);
+                                                    double T, method m = method::closed_form);
+
+// int_0^T c dtau of the orbit's rate (blend 1): cbar T for a circular orbit, eq. (1.36) integrated,
+// or nu(T) - nu(0) (Kepler).
+double orbit_rate_integral(const orbit_motion& orbit, double T);
 
 // The time-varying plant's state after piecewise-constant controls from tau = 0 (RKF78, 1e-13).
 Eigen::Vector4d elliptic_roll_yaw_apply(const elliptic_plant& plant, const Eigen::Vector4d& x0,
