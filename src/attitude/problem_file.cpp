@@ -204,7 +204,7 @@ io::report wheels_pitch_report(const std::string& crit, const std::string& meth,
 }
 
 // Reaction-wheel roll/yaw (sections 2.3b, 2.4b, Appendix II): time-optimal, or minimum energy
-// from rest relative to the inertial frame (b = 0, eq. 2.18).
+// from any initial state (initial body rates b of eq. 2.7; the seed model needs b = 0, eq. 2.18).
 io::report wheels_roll_yaw_report(const std::string& crit, const std::string& meth, const std::string& model,
                                   const std::vector<double>& x0v, double c, double T, double k) {
   const Eigen::Vector4d x0(x0v[0], x0v[1], x0v[2], x0v[3]);
@@ -220,11 +220,7 @@ io::report wheels_roll_yaw_report(const std::string& crit, const std::string& me
     if (meth == "shooting")
       throw_input_error("attitude", "method", "closed_form for actuator: wheels, axes: roll_yaw, criterion: energy "
                         "(the engine cannot pose the cross term of eq. 2.21)", "'shooting'");
-    if (b.norm() > 1e-12 * (1.0 + x0.norm()))
-      throw input_error("x0", "attitude: criterion: energy with wheels starts from rest in inertial space (eq. 2.18): "
-                              "x2 = c x3 and x4 = -c x1, got initial body rates (" + format_number(b(0)) + ", " +
-                              format_number(b(1)) + ")");
-    const auto s = wheels_min_energy(Eigen::Vector2d(x0(0), x0(2)), T, k, c, m);
+    const auto s = wheels_min_energy_from_state(x0, T, k, c, m);
     const bool ok = record_outcome(r, s.summary, s.energy);
     r.fields["T"] = T;
     if (s.min_settling_time > 0.0) r.fields["min_settling_time"] = s.min_settling_time;

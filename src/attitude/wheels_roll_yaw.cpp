@@ -384,7 +384,8 @@ std::vector<std::string> wheels_admissible_modes(double b1, double b2) {
 
 namespace {
 
-// Wheel-speed rows: y = C x = (x2 - c x3, x4 + c x1) (b = 0), the x-dependence of eq. (2.26).
+// Wheel-speed rows: the wheel speeds of the header are y = C x - b with C x = (x2 - c x3, x4 + c x1),
+// the x-dependence of eq. (2.26).
 Eigen::Matrix<double, 2, 4> speed_rows(double c) {
   Eigen::Matrix<double, 2, 4> C;
   C << 0, 1, -c, 0,  //
@@ -393,8 +394,9 @@ Eigen::Matrix<double, 2, 4> speed_rows(double c) {
 }
 
 // The Hamiltonian system of eqs. (2.4), (2.22) with u = q of eq. (2.26):
-// z = (x, p), z' = H z, for the channels whose mask entry is 1 (the others saturated, their
-// control constant and so absent from the Jacobian).
+// z = (x, p), z' = H z + (terms constant in z), for the channels whose mask entry is 1 (the others
+// saturated, their control constant and so absent from the Jacobian). b enters only the constant
+// terms (affine_hamiltonian).
 mat8 hamiltonian_matrix(double k, double c, const Eigen::Vector2d& mask) {
   const roll_yaw_wheels dyn{k, c, Eigen::Vector2d::Zero()};
   const Eigen::Matrix4d A = dyn.system_matrix();
@@ -409,20 +411,46 @@ mat8 hamiltonian_matrix(double k, double c, const Eigen::Vector2d& mask) {
   return H;
 }
 
-// q of eq. (2.26) at z = (x, p).
-Eigen::Vector2d switching_values(double k, double c, const vec8& z) {
-  return 0.5 * (Eigen::Vector2d(z(5), z(7)) + k * speed_rows(c) * z.head<4>());
+// The unbounded extremal with the initial body rates b as one linear system in
+// zt = (x, p, 1, e): zt' = G zt. With u = q = ((p2, p4) + k (C x - b)) / 2 (eq. 2.26 for b != 0)
+// the drift of eq. (2.4) and the costate equations (2.22) give z' = H z + h,
+//     h = (k B b / 2, k^2 C^T b / 2),
+// and e' = (k / 2) b.(u - (p2, p4)) is chosen so that E = -p0.x0 / 2 + e(T): along the extremal
+// d/dtau (p.x) = 2 L - k b.u + k b.(p2, p4), L the integrand of E, and x(T) = 0.
+Eigen::Matrix<double, 10, 10> affine_hamiltonian(double k, double c, const Eigen::Vector2d& b) {
+  const Eigen::Matrix<double, 4, 2> B = roll_yaw_wheels{k, c, b}.input();
+  const Eigen::Matrix<double, 2, 4> C = speed_rows(c);
+  Eigen::Matrix<double, 10, 10> G = Eigen::Matrix<double, 10, 10>::Zero();
+  G.topLeftCorner<8, 8>() = hamiltonian_matrix(k, c, Eigen::Vector2d::Ones());
+  G.block<4, 1>(0, 8) = 0.5 * k * B * b;
+  G.block<4, 1>(4, 8) = 0.5 * k * k * C.transpose() * b;
+  G.block<1, 4>(9, 0) = 0.25 * k * k * b.transpose() * C;
+  G.block<1, 4>(9, 4) = -0.25 * k * b.transpose() * B.transpose();
+  G(9, 8) = -0.25 * k * k * b.squaredNorm();
+  return G;
+}
+
+// q of eq. (2.26) at z = (x, p), the wheel speed taken relative to its initial value
+// (y = C x - b, eq. 2.7).
+Eigen::Vector2d switching_values(double k, double c, const Eigen::Vector2d& b, const vec8& z) {
+  return 0.5 * (Eigen::Vector2d(z(5), z(7)) + k * (speed_rows(c) * z.head<4>() - b));
 }
 
 Eigen::Vector2d saturate(const Eigen::Vector2d& q, double bound) {
   return q.cwiseMax(-bound).cwiseMin(bound);  // eqs. (2.24)-(2.25)
 }
 
-// H = p.(A x + B u) - [u.u - k u.C x] (the maximum principle of eq. 2.22, H = p.f - L).
-double hamiltonian(double k, double c, const vec8& z, const Eigen::Vector2d& u) {
-  const roll_yaw_wheels dyn{k, c, Eigen::Vector2d::Zero()};
+// The integrand of E: the motor input power u.(u - k y) (eqs. 2.20-2.21 with y = C x - b; b = 0 is
+// eq. 2.21 as printed).
+double energy_rate(double k, double c, const Eigen::Vector2d& b, const vec4& x, const Eigen::Vector2d& u) {
+  return u.dot(u) - k * u.dot(speed_rows(c) * x - b);
+}
+
+// H = p.(A x + B u + k B b) - u.(u - k y) (the maximum principle of eq. 2.22, H = p.f - L).
+double hamiltonian(double k, double c, const Eigen::Vector2d& b, const vec8& z, const Eigen::Vector2d& u) {
+  const roll_yaw_wheels dyn{k, c, b};
   const vec4 x = z.head<4>(), p = z.tail<4>();
-  return p.dot(dyn.rate(x, u)) - (u.dot(u) - k * u.dot(speed_rows(c) * x));
+  return p.dot(dyn.rate(x, u)) - energy_rate(k, c, b, x, u);
 }
 
 // The saturated Hamiltonian flow with energy and the sensitivity d z / d p0:
@@ -433,11 +461,13 @@ using shoot_vec = Eigen::Matrix<double, shoot_dim, 1>;
 // On each piece between saturation events every channel is either free (mode 0, u = q) or held at
 // mode * bound, so the right-hand side is smooth there and the sensitivity exact.
 struct saturated_flow {
-  double k, c, bound;
+  double k, c;
+  Eigen::Vector2d b;  // initial body rates (eq. 2.7)
+  double bound;
   std::array<int, 2> mode;
   void operator()(double, const shoot_vec& y, shoot_vec& dy) const {
     const vec8 z = y.head<8>();
-    const Eigen::Vector2d q = switching_values(k, c, z);
+    const Eigen::Vector2d q = switching_values(k, c, b, z);
     Eigen::Vector2d u, mask;
     for (int i = 0; i < 2; ++i) {
       u(i) = mode[i] == 0 ? q(i) : mode[i] * bound;
@@ -445,13 +475,12 @@ struct saturated_flow {
     }
     const mat8 H = hamiltonian_matrix(k, c, mask);
     const mat8 H0 = hamiltonian_matrix(k, c, Eigen::Vector2d::Zero());  // the control-free part
-    const roll_yaw_wheels dyn{k, c, Eigen::Vector2d::Zero()};
-    const Eigen::Matrix<double, 2, 4> C = speed_rows(c);
+    const roll_yaw_wheels dyn{k, c, b};
     vec8 dz = H0 * z;
-    dz.head<4>() += dyn.input() * u;
-    dz.tail<4>() -= k * C.transpose() * u;
+    dz.head<4>() += dyn.input() * (u + k * b);  // the drift k b of eq. (2.4)
+    dz.tail<4>() -= k * speed_rows(c).transpose() * u;
     dy.head<8>() = dz;
-    dy(8) = u.dot(u) - k * u.dot(C * z.head<4>());  // integrand of eq. (2.21)
+    dy(8) = energy_rate(k, c, b, z.head<4>(), u);
     const Eigen::Map<const Eigen::Matrix<double, 8, 4>> S(y.data() + 9);
     Eigen::Map<Eigen::Matrix<double, 8, 4>>(dy.data() + 9) = H * S;
   }
@@ -475,17 +504,18 @@ ode::options shooting_options() {
 
 // The saturated extremal from (x0, p0) over [0, T], restarted at every saturation event.
 shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, double T, bool keep = false) {
+  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
   shoot_vec y = shoot_vec::Zero();
   y.head<4>() = x0;
   y.segment<4>(4) = p0;
   Eigen::Map<Eigen::Matrix<double, 8, 4>>(y.data() + 9).bottomRows<4>().setIdentity();
-  saturated_flow f{k, c, bound, {0, 0}};
-  const Eigen::Vector2d q0 = switching_values(k, c, y.head<8>());
+  saturated_flow f{k, c, b, bound, {0, 0}};
+  const Eigen::Vector2d q0 = switching_values(k, c, b, y.head<8>());
   for (int i = 0; i < 2; ++i) f.mode[i] = std::abs(q0(i)) < bound ? 0 : (q0(i) > 0 ? 1 : -1);
   std::vector<ode::event<shoot_dim>> events;
   for (int i = 0; i < 2; ++i)
     events.push_back({[=](double, const shoot_vec& yy) {
-                        return std::abs(switching_values(k, c, yy.head<8>())(i)) - bound;
+                        return std::abs(switching_values(k, c, b, yy.head<8>())(i)) - bound;
                       },
                       ode::direction::both});
   shot out;
@@ -510,8 +540,9 @@ shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, dou
     const int i = r.event_index;
     shoot_vec dy;
     f(t, y, dy);
-    const double qi = switching_values(k, c, y.head<8>())(i);
-    const double rising = (qi > 0 ? 1.0 : -1.0) * switching_values(k, c, dy.head<8>())(i);
+    const double qi = switching_values(k, c, b, y.head<8>())(i);
+    // q is affine in z: its rate is the linear part applied to z'.
+    const double rising = (qi > 0 ? 1.0 : -1.0) * switching_values(k, c, Eigen::Vector2d::Zero(), dy.head<8>())(i);
     const int before = f.mode[i];
     if (before == 0 && rising > 0) f.mode[i] = qi > 0 ? 1 : -1;
     if (before != 0 && rising < 0) f.mode[i] = 0;
@@ -637,42 +668,65 @@ double seed_energy(const Eigen::Vector2d& angles0, double T) {
 Eigen::Vector2d wheels_energy_control(const wheels_energy_solution& s, double k, double c, double tau) {
   if (s.mode == "rest") return Eigen::Vector2d::Zero();
   if (s.alpha != 0.0 || s.beta != 0.0) return seed_energy_control(tau, s.alpha, s.beta, s.T, c);
-  vec8 z0;
-  z0 << s.x0, s.costate0;
+  const Eigen::Vector2d b = wheels_initial_rates(s.x0, c);
   if (s.mode == "nonsaturating") {
-    const vec8 z = (hamiltonian_matrix(k, c, Eigen::Vector2d::Ones()) * tau).exp() * z0;
-    return switching_values(k, c, z);
+    Eigen::Matrix<double, 10, 1> z0;
+    z0 << s.x0, s.costate0, 1.0, 0.0;
+    const Eigen::Matrix<double, 10, 1> z = (affine_hamiltonian(k, c, b) * tau).exp() * z0;
+    return switching_values(k, c, b, z.head<8>());
   }
   const shot r = shoot(k, c, s.bound_scale, s.x0, s.costate0, tau);
-  return saturate(switching_values(k, c, r.end.head<8>()), s.bound_scale);
+  return saturate(switching_values(k, c, b, r.end.head<8>()), s.bound_scale);
 }
 
 wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double T, double k, double c,
                                          roll_yaw_model model) {
-  const auto start = std::chrono::steady_clock::now();
   require_finite("attitude", "x0[0]", angles0(0));
   require_finite("attitude", "x0[2]", angles0(1));
+  return wheels_min_energy_from_state(angles_to_state(angles0, c), T, k, c, model);
+}
+
+wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, double T, double k, double c,
+                                                    roll_yaw_model model) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   require_in_range("attitude", "T", T, 1e-6, 1e4);
   require_parameters(k, c);
   wheels_energy_solution s;
   s.T = T;
-  s.x0 = angles_to_state(angles0, c);
-  const vec4 x0 = s.x0;
+  s.x0 = x0;
+  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
   auto finish = [&]() -> wheels_energy_solution& {
     s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;
   };
   if (model == roll_yaw_model::seed && k != 1.0)
     throw_input_error("attitude", "k", "1 for the seed's eqs. (2.37)-(2.41) (section 2.4b sets k = 1)", k);
+  if (model == roll_yaw_model::seed && b.norm() > 1e-12 * (1.0 + x0.norm()))
+    throw_input_error("attitude", "x0",
+                      "initial body rates b = (x2 - c x3, x4 + c x1) = 0 for the seed's eqs. (2.37)-(2.41) "
+                      "(section 2.4 assumes eq. 2.18; model exact takes any b)",
+                      "b = (" + format_number(b(0)) + ", " + format_number(b(1)) + ")");
   if (x0.isZero()) {
     s.summary.status = solve::status::optimal;
     s.summary.reason = "already at rest: no control";
     s.mode = "rest";
     return finish();
   }
+  // The wheel speeds y = C x - b start at 0 (eq. 2.3 with J^0 = 0) and must end at -b (x(T) = 0);
+  // y_i' = -k y_i + u_i with |u_i| <= 1 keeps |y_i| < 1/k for every T.
+  if (k * b.cwiseAbs().maxCoeff() >= 1.0) {
+    const int i = k * std::abs(b(0)) >= k * std::abs(b(1)) ? 0 : 1;
+    s.summary.status = solve::status::infeasible;
+    s.summary.reason = "the origin is unreachable in any T: the wheel speed must reach -b" + std::to_string(i + 1) +
+                       " = " + format_number(-b(i)) + " but the back-EMF keeps it inside |y| < 1/k = " +
+                       format_number(1.0 / k) + " (b = (x2 - c x3, x4 + c x1) of eq. 2.7)";
+    return finish();
+  }
   const int samples = 400;
 
   if (model == roll_yaw_model::seed) {
+    const Eigen::Vector2d angles0(x0(0), x0(2));
     const Eigen::Vector2d ab = seed_energy_constants(angles0, T, c);
     s.alpha = ab(0);
     s.beta = ab(1);
@@ -701,45 +755,51 @@ wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double 
     return finish();
   }
 
-  // Exact, unbounded: z(T) = exp(H T) z0 with x(T) = 0.
-  const mat8 H = hamiltonian_matrix(k, c, Eigen::Vector2d::Ones());
-  const mat8 Phi = (H * T).exp();
-  const vec4 p0 = Phi.topRightCorner<4, 4>().partialPivLu().solve(-Phi.topLeftCorner<4, 4>() * x0);
-  vec8 z0;
-  z0 << x0, p0;
+  // Exact, unbounded: zt(T) = exp(G T) zt0 with x(T) = 0, zt = (x, p, 1, e).
+  using vec10 = Eigen::Matrix<double, 10, 1>;
+  using mat10 = Eigen::Matrix<double, 10, 10>;
+  const mat10 G = affine_hamiltonian(k, c, b);
+  const mat10 Phi = (G * T).exp();
+  const vec4 p0 = Phi.block<4, 4>(0, 4).partialPivLu().solve(-Phi.block<4, 4>(0, 0) * x0 - Phi.block<4, 1>(0, 8));
+  vec10 z0;
+  z0 << x0, p0, 1.0, 0.0;
   {
-    const mat8 step = (H * (T / samples)).exp();
-    vec8 z = z0;
-    double h0 = hamiltonian(k, c, z0, switching_values(k, c, z0)), drift = 0.0;
+    const mat10 step = (G * (T / samples)).exp();
+    vec10 z = z0;
+    const vec8 z0h = z0.head<8>();
+    double h0 = hamiltonian(k, c, b, z0h, switching_values(k, c, b, z0h)), drift = 0.0;
     int best = 0;
     for (int j = 0; j <= samples; ++j) {
-      const Eigen::Vector2d q = switching_values(k, c, z);
+      const vec8 zh = z.head<8>();
+      const Eigen::Vector2d q = switching_values(k, c, b, zh);
       if (q.cwiseAbs().maxCoeff() > s.max_control) {
         s.max_control = q.cwiseAbs().maxCoeff();
         best = j;
       }
-      drift = std::max(drift, std::abs(hamiltonian(k, c, z, q) - h0));
+      drift = std::max(drift, std::abs(hamiltonian(k, c, b, zh, q) - h0));
       z = step * z;
     }
     // Refine the peak between the neighbouring samples (Brent).
     const double lo = T * std::max(0, best - 1) / samples, hi = T * std::min(samples, best + 1) / samples;
     for (int i = 0; i < 2; ++i) {
-      auto neg = [&](double t) { return -std::abs(switching_values(k, c, (H * t).exp() * z0)(i)); };
+      auto neg = [&](double t) {
+        return -std::abs(switching_values(k, c, b, ((G * t).exp() * z0).head<8>())(i));
+      };
       const auto r = boost::math::tools::brent_find_minima(neg, lo, hi, 40);
       s.max_control = std::max(s.max_control, -r.second);
     }
     s.summary.hamiltonian_drift = drift;
   }
   s.costate0 = p0;
-  const vec8 zT = Phi * z0;
+  const vec10 zT = Phi * z0;
   s.terminal_miss = zT.head<4>().norm();
   s.summary.residual_norm = s.terminal_miss;
   if (s.max_control <= 1.0) {
     s.mode = "nonsaturating";
-    s.energy = -0.5 * p0.dot(x0);  // the value of the LQ problem: p0 = -grad E
+    s.energy = -0.5 * p0.dot(x0) + zT(9);  // = -p0.x0 / 2 for b = 0, the LQ value (p0 = -grad E)
     s.summary.status = solve::status::optimal;
-    s.summary.reason = "exact: linear Hamiltonian system of eqs. (2.4), (2.22), (2.26) by its matrix exponential; "
-                       "the control does not saturate";
+    s.summary.reason = "exact: linear Hamiltonian system of eqs. (2.4), (2.22), (2.26) with the drift k b by its "
+                       "matrix exponential; the control does not saturate";
     return finish();
   }
 
@@ -776,7 +836,10 @@ wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double 
   if (bound > 1.0) {
     s.summary.status = solve::status::not_converged;
     s.summary.reason = "saturating minimum-energy control: continuation in the control bound stopped at " +
-                       format_number(bound) + " (shooting on p0 did not converge)";
+                       format_number(bound) + " (shooting on p0 did not converge" +
+                       (fastest.summary.status == solve::status::optimal
+                            ? "; minimum settling time " + format_number(fastest.settling_time) + ")"
+                            : "; the minimum settling time is unknown: " + fastest.summary.reason + ")");
     return finish();
   }
   const shot final = shoot(k, c, 1.0, x0, p, T, true);
@@ -793,8 +856,8 @@ wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double 
     for (const auto& st : tr.steps()) {
       for (double frac : {0.0, 0.5}) {
         const vec8 z = tr.state(st.t + frac * st.h).head<8>();
-        const Eigen::Vector2d u = saturate(switching_values(k, c, z), 1.0);
-        const double h = hamiltonian(k, c, z, u);
+        const Eigen::Vector2d u = saturate(switching_values(k, c, b, z), 1.0);
+        const double h = hamiltonian(k, c, b, z, u);
         if (first) h0 = h;
         first = false;
         drift = std::max(drift, std::abs(h - h0));

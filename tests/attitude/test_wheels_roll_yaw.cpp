@@ -9,9 +9,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <complex>
 #include <random>
 #include <set>
 
+#include "primer/attitude/wheels_pitch.hpp"
 #include "primer/error.hpp"
 #include "primer/ode/integrator.hpp"
 #include "primer/solve/optimal_control.hpp"
@@ -291,9 +293,12 @@ struct transcription {
   Eigen::MatrixXd X;  // x(T) = X w
 };
 
-transcription transcribe(const vec2& angles0, double T, double k, double c, int N) {
-  const att::roll_yaw_wheels dyn{k, c, vec2::Zero()};
-  const vec4 x0(angles0(0), c * angles0(1), angles0(1), -c * angles0(0));
+// Any x0: b of eq. (2.7) enters the drift k b (the column of the constant 1 in w) and the wheel
+// speed y = C x - b of the integrand u.(u - k y).
+transcription transcribe_state(const vec4& x0, double T, double k, double c, int N) {
+  const vec2 b = att::wheels_initial_rates(x0, c);
+  const att::roll_yaw_wheels dyn{k, c, b};
+  const att::roll_yaw_wheels free{k, c, vec2::Zero()};
   const int nw = 1 + 2 * N;  // w = (1, u_0, ..., u_{N-1})
   const double h = T / N;
   static const double gx[6] = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
@@ -311,25 +316,33 @@ transcription transcribe(const vec2& angles0, double T, double k, double c, int 
     Uj(1, 2 + 2 * j) = 1.0;
     for (int g = 0; g < 6; ++g) {
       const double s = 0.5 * h * (gx[g] + 1.0), wgt = 0.5 * h * gw[g];
-      Eigen::MatrixXd Xs(4, nw);  // x(t_j + s) = exp(A s) x_j + int_0^s exp(A r) B u_j dr
+      Eigen::MatrixXd Xs(4, nw);  // x(t_j + s) = exp(A s) x_j + int_0^s exp(A r) (B u_j + k B b) dr
       for (int col = 0; col < nw; ++col) Xs.col(col) = dyn.propagate(s, X.col(col));
-      for (int i = 0; i < 2; ++i) Xs += dyn.flow(s, vec4::Zero(), vec2::Unit(i)) * Uj.row(i);
-      Q += wgt * (Uj.transpose() * Uj - k * Uj.transpose() * C * Xs);
+      for (int i = 0; i < 2; ++i) Xs += free.flow(s, vec4::Zero(), vec2::Unit(i)) * Uj.row(i);
+      Xs.col(0) += dyn.flow(s, vec4::Zero(), vec2::Zero());
+      Eigen::MatrixXd Ys = C * Xs;  // y = C x - b
+      Ys.col(0) -= b;
+      Q += wgt * (Uj.transpose() * Uj - k * Uj.transpose() * Ys);
     }
     Eigen::MatrixXd Xn(4, nw);
     for (int col = 0; col < nw; ++col) Xn.col(col) = dyn.propagate(h, X.col(col));
-    for (int i = 0; i < 2; ++i) Xn += dyn.flow(h, vec4::Zero(), vec2::Unit(i)) * Uj.row(i);
+    for (int i = 0; i < 2; ++i) Xn += free.flow(h, vec4::Zero(), vec2::Unit(i)) * Uj.row(i);
+    Xn.col(0) += dyn.flow(h, vec4::Zero(), vec2::Zero());
     X = Xn;
   }
   Q = (0.5 * (Q + Q.transpose())).eval();  // eval: Q.transpose() aliases Q
   return {Q, X};
 }
 
+transcription transcribe(const vec2& angles0, double T, double k, double c, int N) {
+  return transcribe_state(vec4(angles0(0), c * angles0(1), angles0(1), -c * angles0(0)), T, k, c, N);
+}
+
 // min w^T Q w subject to X w = 0 and |u| <= bound, by a primal active-set method: the cells in
 // `held` are fixed at +-bound, the rest solve the equality-constrained QP (KKT system); a free cell
 // beyond the bound is held, a held cell whose multiplier has the wrong sign is released.
-double transcribed_energy(const vec2& angles0, double T, double k, double c, int N, double bound = 1e300) {
-  const auto [Q, X] = transcribe(angles0, T, k, c, N);
+double transcribed_energy_state(const vec4& x0, double T, double k, double c, int N, double bound = 1e300) {
+  const auto [Q, X] = transcribe_state(x0, T, k, c, N);
   const int nu = 2 * N;
   std::vector<int> held(nu, 0);  // 0 free, +-1 held at +-bound
   Eigen::VectorXd w(1 + nu);
@@ -374,6 +387,10 @@ double transcribed_energy(const vec2& angles0, double T, double k, double c, int
     if (!changed) break;
   }
   return w.dot(Q * w);
+}
+
+double transcribed_energy(const vec2& angles0, double T, double k, double c, int N, double bound = 1e300) {
+  return transcribed_energy_state(vec4(angles0(0), c * angles0(1), angles0(1), -c * angles0(0)), T, k, c, N, bound);
 }
 
 TEST(WheelsEnergy, ExactLQAgreesWithADirectTranscription) {
@@ -633,6 +650,200 @@ TEST(WheelsEnergy, Equation221IsTheMotorEnergyInUnitsOfV0SquaredTmOverRa) {
   const auto r_nd = primer::ode::integrate<3>(nd, 0.0, vec3(tm * w0, 0, 0), T, opt);
   EXPECT_TRUE(near(r_nd.x(0), tm * r_si.x(0), 1e-10));
   EXPECT_TRUE(near(r_si.x(1), V0 * V0 * tm / Ra * r_nd.x(1), 1e-10));
+}
+
+// ---- minimum energy from any initial state (b != 0) ----
+
+// The unbounded optimum in closed form, independent of the Hamiltonian system and of k: with
+// z = x1 + i x3, w = z' and the wheel speeds Y = y1 + i y2 = w + i c z - b (Y(0) = 0 by eq. 2.7),
+// E = int |Y'|^2 + (k/2) |b|^2 and Y' = e^{-ict} g' for g = e^{ict} w. Minimising int |g'|^2 subject
+// to g(0) = w0, g(T) = 0 and int e^{-ict} g = -z0 gives g'' proportional to e^{ict}:
+// g = A + B t + M e^{ict} (c > 0). The control is U = Y' + k Y: U(0) = g'(0), U(T) = e^{-icT} g'(T) - k b.
+struct closed_form_energy {
+  double energy;
+  vec2 u0, uT;
+};
+closed_form_energy unbounded_closed_form(const vec4& x0, double T, double k, double c) {
+  using cplx = std::complex<double>;
+  const cplx z0(x0(0), x0(2)), w0(x0(1), x0(3)), ic(0.0, c), s = -ic;
+  const vec2 bv = att::wheels_initial_rates(x0, c);
+  const cplx b(bv(0), bv(1)), E = std::exp(ic * T), Es = std::exp(s * T);
+  const cplx I0 = (Es - 1.0) / s, I1 = (Es * (s * T - 1.0) + 1.0) / (s * s);  // int e^{st}, int t e^{st}
+  Eigen::Matrix3cd M;
+  M << 1.0, 0.0, 1.0,  //
+      1.0, T, E,       //
+      I0, I1, T;
+  const Eigen::Vector3cd abm = M.partialPivLu().solve(Eigen::Vector3cd(w0, 0.0, -z0));
+  const cplx A = abm(0), B = abm(1), Mc = abm(2);
+  (void)A;
+  const double g2 = (std::norm(B) + c * c * std::norm(Mc)) * T + 2.0 * (std::conj(B) * Mc * (E - 1.0)).real();
+  const cplx u0 = B + ic * Mc, uT = std::conj(E) * (B + ic * Mc * E) - k * b;
+  return {g2 + 0.5 * k * std::norm(b), vec2(u0.real(), u0.imag()), vec2(uT.real(), uT.imag())};
+}
+
+TEST(WheelsEnergyRates, UnboundedSolutionMatchesTheClosedFormForAnyK) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> ut(0.8, 3.0), uk(0.0, 3.0), uc(0.05, 0.8);
+  const int n = primer::test::trials(200);
+  int solved = 0;
+  for (int j = 0; j < n; ++j) {
+    const double T = ut(rng), k = uk(rng), c = uc(rng);
+    const vec4 x0 = random_state(rng, 0.02);
+    const auto s = att::wheels_min_energy_from_state(x0, T, k, c);
+    ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+    if (s.mode != "nonsaturating") continue;
+    ++solved;
+    const auto cf = unbounded_closed_form(x0, T, k, c);
+    EXPECT_TRUE(near(s.energy, cf.energy, 1e-9)) << j;
+    EXPECT_LE((att::wheels_energy_control(s, k, c, 0.0) - cf.u0).norm(), 1e-9 * (1 + cf.u0.norm())) << j;
+    EXPECT_LE((att::wheels_energy_control(s, k, c, T) - cf.uT).norm(), 1e-9 * (1 + cf.uT.norm())) << j;
+    EXPECT_LE(s.terminal_miss, 1e-12);
+    EXPECT_LE(s.summary.hamiltonian_drift, 1e-11);
+    const vec2 b = att::wheels_initial_rates(x0, c);
+    EXPECT_GE(s.energy, 0.5 * k * b.squaredNorm());  // the wheels' final kinetic energy
+  }
+  EXPECT_GT(solved, n / 2);
+}
+
+// E of the b != 0 extremal by quadrature: the control applied to eq. (2.4) (written out here),
+// the input power u.(u - k y) and, separately, int |y'|^2 + k |b|^2 / 2 (the two agree only if the
+// wheel speed starts at 0 and ends at -b).
+TEST(WheelsEnergyRates, EnergyIntegralAndTerminalStateByQuadrature) {
+  const double k = 1.3, c = 0.2, T = 1.4;
+  for (const vec4& x0 : {vec4(0.05, -0.03, 0.02, 0.04), vec4(0.26, 0.13, -0.13, 0.195)}) {
+    const auto s = att::wheels_min_energy_from_state(x0, T, k, c);
+    ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+    EXPECT_EQ(s.mode, x0(0) < 0.1 ? "nonsaturating" : "saturating");
+    const vec2 b = att::wheels_initial_rates(x0, c);
+    using vec6 = Eigen::Matrix<double, 6, 1>;
+    auto rhs = [&](double t, const vec6& y, vec6& dy) {
+      const vec4 x = y.head<4>();
+      const vec2 u = att::wheels_energy_control(s, k, c, t);
+      dy.head<4>() = rhs_2_4(k, c, b, x, u);
+      const vec2 w(x(1) - c * x(2) - b(0), x(3) + c * x(0) - b(1));  // wheel speeds
+      dy(4) = u.dot(u - k * w);
+      dy(5) = (u - k * w).squaredNorm();  // |y'|^2
+    };
+    vec6 y0;
+    y0 << x0, 0.0, 0.0;
+    primer::ode::options opt;
+    opt.rtol = opt.atol = 1e-12;
+    std::vector<double> cuts = {0.0, T};
+    for (const auto& ch : s.switch_times) cuts.insert(cuts.end(), ch.begin(), ch.end());
+    std::sort(cuts.begin(), cuts.end());
+    vec6 y = y0;
+    for (std::size_t j = 0; j + 1 < cuts.size(); ++j) y = primer::ode::integrate<6>(rhs, cuts[j], y, cuts[j + 1], opt).x;
+    EXPECT_LE(y.head<4>().norm(), 1e-10) << s.mode;
+    EXPECT_TRUE(near(y(4), s.energy, 1e-9)) << s.mode;
+    EXPECT_TRUE(near(y(5) + 0.5 * k * b.squaredNorm(), s.energy, 1e-9)) << s.mode;
+  }
+}
+
+// c = 0 uncouples the axes: each is the pitch problem of eq. (2.5) with b3 = the axis rate, solved
+// by the pitch solver's closed-form arcs (independent code), saturating or not.
+TEST(WheelsEnergyRates, UncoupledAxesAreTwoPitchProblems) {
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> uk(0.3, 2.0), ur(1.05, 2.0);
+  int saturating = 0;
+  const int n = primer::test::trials(12);
+  for (int j = 0; j < n; ++j) {
+    const double k = uk(rng);
+    vec4 x0 = random_state(rng, 0.4);
+    x0(1) *= 0.8 / k;  // |k x2|, |k x4| < 1 (feasible)
+    x0(3) *= 0.8 / k;
+    const double Tmin = std::max(att::wheels_pitch_min_settling_time(x0(0), x0(1), k),
+                                 att::wheels_pitch_min_settling_time(x0(2), x0(3), k));
+    const double T = ur(rng) * Tmin;
+    const auto s = att::wheels_min_energy_from_state(x0, T, k, 0.0);
+    ASSERT_EQ(s.summary.status, status::optimal) << j << ": " << s.summary.reason;
+    const auto roll = att::wheels_pitch_energy_optimal(x0(0), x0(1), T, k);
+    const auto yaw = att::wheels_pitch_energy_optimal(x0(2), x0(3), T, k);
+    ASSERT_EQ(roll.summary.status, status::optimal) << roll.summary.reason;
+    ASSERT_EQ(yaw.summary.status, status::optimal) << yaw.summary.reason;
+    EXPECT_TRUE(near(s.energy, roll.energy + yaw.energy, 1e-8)) << j << " " << s.mode;
+    for (double t : {0.1 * T, 0.5 * T, 0.9 * T}) {
+      const vec2 u = att::wheels_energy_control(s, k, 0.0, t);
+      EXPECT_NEAR(u(0), roll.control(t), 1e-6) << j << " " << t;
+      EXPECT_NEAR(u(1), yaw.control(t), 1e-6) << j << " " << t;
+    }
+    saturating += s.mode == "saturating";
+  }
+  EXPECT_GT(saturating, 0);
+}
+
+// Random states with nonzero rates, against the direct transcription (piecewise-constant controls,
+// active-set QP on the exact cell integrals with the drift k b): nonsaturating at half the
+// nonsaturating radius (the solution is linear in x0, b with it), saturating at 1.3 times it
+// where T exceeds the minimum settling time.
+TEST(WheelsEnergyRates, AgreesWithADirectTranscription) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> ut(1.0, 2.5);
+  const int n = primer::test::trials(6);
+  int saturating = 0;
+  for (int j = 0; j < n; ++j) {
+    const double k = 1.0, c = 0.1, T = ut(rng);
+    const vec4 dir = random_state(rng, 1.0);
+    const double radius = 1.0 / att::wheels_min_energy_from_state(dir, T, k, c).max_control;
+    for (double f : {0.5, 1.3}) {
+      const vec4 x0 = f * radius * dir;
+      const auto s = att::wheels_min_energy_from_state(x0, T, k, c);
+      if (s.summary.status == status::infeasible) continue;
+      ASSERT_EQ(s.summary.status, status::optimal) << j << " " << f << ": " << s.summary.reason;
+      EXPECT_EQ(s.mode, f < 1 ? "nonsaturating" : "saturating");
+      const double bound = f < 1 ? 1e300 : 1.0;
+      const double e1 = transcribed_energy_state(x0, T, k, c, 40, bound), e2 = transcribed_energy_state(x0, T, k, c, 80, bound);
+      EXPECT_GT(e1, s.energy) << j << " " << f;
+      EXPECT_GT(e2, s.energy) << j << " " << f;
+      EXPECT_LT(e2 - s.energy, 0.6 * (e1 - s.energy)) << e1 << " " << e2 << " " << s.energy;
+      EXPECT_LT((e2 - s.energy) / s.energy, 2e-3) << j << " " << f;
+      saturating += f > 1;
+    }
+  }
+  EXPECT_GT(saturating, 0);
+}
+
+// As b -> 0 the b != 0 solution tends to the b = 0 one of eq. (2.18): E and p0 are continuous
+// (the LQ solution is linear in (x0, b)).
+TEST(WheelsEnergyRates, ReducesToTheZeroRateSolution) {
+  const vec2 a(0.06, -0.04);
+  const double k = 1.0, c = 0.1, T = 1.2;
+  const auto ref = att::wheels_min_energy(a, T, k, c);
+  const vec4 x_rest(a(0), c * a(1), a(1), -c * a(0));
+  double prev = 0.0;
+  for (double d : {1e-2, 1e-3, 1e-4}) {
+    const auto s = att::wheels_min_energy_from_state(x_rest + vec4(0, d, 0, -d), T, k, c);
+    const double err = std::abs(s.energy - ref.energy) + (s.costate0 - ref.costate0).norm();
+    if (prev > 0) EXPECT_LT(err, 0.2 * prev) << d;
+    prev = err;
+  }
+  const auto same = att::wheels_min_energy_from_state(x_rest, T, k, c);
+  EXPECT_TRUE(near(same.energy, 12 * a.squaredNorm() / (T * T * T), 0.02));  // eq. (2.41), first order in c
+}
+
+// Feasibility: the wheel speeds must reach -b with |y_i| < 1/k, and T must exceed the minimum
+// settling time of the time-optimal solver for this x0 (b != 0).
+TEST(WheelsEnergyRates, InfeasibleBeyondTheBackEmfLimitOrBelowTheMinimumTime) {
+  const double k = 2.0, c = 0.1;
+  const vec4 fast(0.0, 0.55, 0.0, 0.0);  // b1 = 0.55: |k b1| = 1.1
+  const auto s = att::wheels_min_energy_from_state(fast, 50.0, k, c);
+  EXPECT_EQ(s.summary.status, status::infeasible);
+  EXPECT_NE(s.summary.reason.find("back-EMF"), std::string::npos) << s.summary.reason;
+  const vec4 x0(0.1, 0.2, -0.05, 0.1);
+  const auto fastest = att::wheels_time_optimal(x0, k, c);
+  ASSERT_EQ(fastest.summary.status, status::optimal) << fastest.summary.reason;
+  const auto low = att::wheels_min_energy_from_state(x0, 0.95 * fastest.settling_time, k, c);
+  EXPECT_EQ(low.summary.status, status::infeasible);
+  EXPECT_NE(low.summary.reason.find(primer::format_number(fastest.settling_time)), std::string::npos) << low.summary.reason;
+  const auto ok = att::wheels_min_energy_from_state(x0, 1.05 * fastest.settling_time, k, c);
+  EXPECT_EQ(ok.summary.status, status::optimal) << ok.summary.reason;
+  EXPECT_EQ(ok.mode, "saturating");
+  EXPECT_LE(ok.terminal_miss, 1e-10);
+  try {
+    (void)att::wheels_min_energy_from_state(x0, 1.0, 1.0, c, att::roll_yaw_model::seed);
+    FAIL() << "no throw";
+  } catch (const primer::input_error& e) {
+    EXPECT_EQ(e.field(), "x0");
+  }
 }
 
 }  // namespace

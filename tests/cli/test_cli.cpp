@@ -148,8 +148,8 @@ TEST(Cli, WheelsAndPlantKeysAreCheckedAndNamed) {
   EXPECT_EQ(field(example("roll_yaw_time.yaml") + " --set plant=nonlinear"), "plant");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set inertia=[1,2]"), "inertia");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gravity_gradient=3"), "gravity_gradient");
-  // Minimum energy with wheels starts from rest in inertial space (eq. 2.18).
-  EXPECT_EQ(field(example("wheels_roll_yaw_energy.yaml") + " --set x0=[0.07,0,0.05,0]"), "x0");
+  // The seed's minimum-energy relations start from rest in inertial space (eq. 2.18).
+  EXPECT_EQ(field(example("wheels_roll_yaw_energy.yaml") + " --set model=seed --set x0=[0.07,0,0.05,0]"), "x0");
   // The nonlinear plant's miss is reported beside the linear solution's certificate.
   const auto r = run("solve " + example("all_time_nonlinear.yaml") + " --json");
   ASSERT_EQ(r.code, 0) << r.out;

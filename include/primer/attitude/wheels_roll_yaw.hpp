@@ -20,10 +20,16 @@
 // switches, the twelve modes of Table 1.2 (attitude::time_optimal_modes of roll_yaw.hpp).
 // Seed model: Appendix II.1, eqs. (II.1)-(II.7), first order in c; Appendix II.2, Table II.1.
 //
-// Minimum energy (section 2.4b), b = 0 (eq. 2.18), prescribed T: E of eq. (2.21),
-//     E = int u1 [u1 - k (x2 - c x3)] + u2 [u2 - k (x4 + c x1)] dtau
-// in units of V_0^2 t_m / R_a (eq. 2.20 with eqs. 2.1-2.3 and 2.6); u_i = sat(q_i), eqs. (2.24)-(2.26).
-// Seed model (k = 1): eqs. (2.37)-(2.42), nonsaturating only, first order in c.
+// Minimum energy (section 2.4b), prescribed T: the motor input energy of eqs. (2.20), (2.1)-(2.3),
+// (2.6) for any initial state,
+//     E = int u1 (u1 - k y1) + u2 (u2 - k y2) dtau,   y = (x2 - c x3 - b1, x4 + c x1 - b2),
+// in units of V_0^2 t_m / R_a, where y = -t_m I_w J / A is the wheel speed J of eq. (2.3)
+// normalised (t_m omega_1 = x2 - c x3 by eq. 1.4, so J / (K_s V_0) = -k y by eq. 2.6). For b = 0 (eq. 2.18, the seed's case) this is eq. (2.21) as printed. With
+// y(0) = 0 and y(T) = -b, E = int |y'|^2 dtau + (k / 2) |b|^2 >= k |b|^2 / 2 (the wheels' final
+// kinetic energy): a convex problem, so the PMP extremal is the global optimum. The maximum
+// principle (eqs. 2.22, 2.24-2.26) gives u_i = sat(q_i), q = ((p2, p4) + k y) / 2.
+// Reachable in some T only if |k b_i| < 1 (|y_i| < 1/k under |u_i| <= 1).
+// Seed model (k = 1, b = 0): eqs. (2.37)-(2.42), nonsaturating only, first order in c.
 #include <array>
 #include <string>
 #include <vector>
@@ -103,13 +109,13 @@ std::vector<std::string> wheels_admissible_modes(double b1, double b2);
 
 // ---- Minimum energy (section 2.4b) ----
 
-// A minimum-energy manoeuvre (b = 0) of prescribed duration T. roll_yaw_solution's arcs do not fit
+// A minimum-energy manoeuvre of prescribed duration T. roll_yaw_solution's arcs do not fit
 // a continuous control, hence this struct (same field names where the meaning is the same).
 struct wheels_energy_solution {
   solve::summary summary;
   std::string mode;                  // "nonsaturating", "saturating", "rest" or "" (not solved)
   double T = 0.0;
-  double energy = 0.0;               // E of eq. (2.21)
+  double energy = 0.0;               // E of eq. (2.21), with y = C x - b for b != 0
   double max_control = 0.0;          // max |u_i| over [0, T]
   double min_settling_time = 0.0;    // filled when T had to be checked against it
   Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
@@ -121,13 +127,20 @@ struct wheels_energy_solution {
   double alpha = 0.0, beta = 0.0;
 };
 
-// Minimum-energy control from the angles (x1^0, x3^0) (rates by eq. 2.18) to rest in T.
-// model exact: the Hamiltonian system of eqs. (2.4), (2.22), (2.26) by its 8 x 8 matrix
-// exponential (the exact LQ solution: p0 = -Phi_xp^-1 Phi_xx x0, E = -p0.x0 / 2); if that control
-// exceeds 1, shooting on p0 with u = sat(q) and the exact Jacobian, by continuation in the bound
-// from the unbounded solution down to 1. T below the minimum settling time: status infeasible.
-// model seed (k = 1): eqs. (2.39) and (2.41); status not_converged when eq. (2.40) says the seed's
-// control saturates (the seed leaves that case out).
+// Minimum-energy control from any state x0 = (x1, x2, x3, x4) to rest in T (b of eq. 2.7).
+// model exact: the Hamiltonian system of eqs. (2.4), (2.22), (2.26) with the drift k b by the
+// matrix exponential of its 10 x 10 affine form (x, p, 1, e) (the exact LQ solution:
+// p0 = -Phi_xp^-1 (Phi_xx x0 + Phi_x1), E = -p0.x0 / 2 + e(T)); if that control exceeds 1,
+// shooting on p0 with u = sat(q) and the exact Jacobian, by continuation in the bound from the
+// unbounded solution down to 1. Status infeasible when |k b_i| >= 1 (no T suffices) or T is below
+// the minimum settling time of wheels_time_optimal. model seed (k = 1, b = 0 only, input_error
+// otherwise): eqs. (2.39) and (2.41); status not_converged when eq. (2.40) says the seed's control
+// saturates (the seed leaves that case out).
+wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, double T, double k,
+                                                    double c,
+                                                    roll_yaw_model model = roll_yaw_model::exact);
+
+// The seed's case b = 0: from the angles (x1^0, x3^0), the rates by eq. (2.18).
 wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double T, double k,
                                          double c, roll_yaw_model model = roll_yaw_model::exact);
 
