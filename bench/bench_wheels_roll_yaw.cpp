@@ -1,7 +1,9 @@
 // Roll/yaw reaction wheels (k = 1, c = 0.1): the exact time-optimal solver (continuation from the
 // reaction-jet solution, switching-time Newton, PMP certificate), the seed's Appendix II.1
 // relations, the generic engine; minimum energy: the exact LQ solution (8 x 8 matrix exponential)
-// and the saturating shooting with continuation in the bound. Fixed random states.
+// and the saturating shooting with continuation in the bound, from rest in inertial space (b = 0)
+// and from states with initial body rates (b != 0, the 10 x 10 affine exponential). Fixed random
+// states.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -71,5 +73,37 @@ void BM_WheelsEnergySaturating(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_WheelsEnergySaturating)->Unit(benchmark::kMillisecond)->Iterations(32);
+
+// Initial body rates b != 0 (k = 1, c = 0.1, T = 1.5): random directions in x0, at half
+// (nonsaturating) and 1.3 times (saturating; kept where T exceeds the minimum settling time) the
+// nonsaturating radius along each (the unbounded solution is linear in x0).
+std::vector<Eigen::Vector4d> rate_states(double factor) {
+  std::mt19937_64 rng(577);
+  std::uniform_real_distribution<double> ux(-1.0, 1.0);
+  std::vector<Eigen::Vector4d> out;
+  while (out.size() < 16) {
+    const Eigen::Vector4d d(ux(rng), ux(rng), ux(rng), ux(rng));
+    const Eigen::Vector4d x0 = factor / att::wheels_min_energy_from_state(d, 1.5, 1.0, 0.1).max_control * d;
+    if (att::wheels_min_energy_from_state(x0, 1.5, 1.0, 0.1).summary.status == primer::solve::status::optimal)
+      out.push_back(x0);
+  }
+  return out;
+}
+
+void BM_WheelsEnergyRatesNonsaturating(benchmark::State& state) {
+  const auto xs = rate_states(0.5);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(att::wheels_min_energy_from_state(xs[k++ % xs.size()], 1.5, 1.0, 0.1).energy);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_WheelsEnergyRatesNonsaturating)->Unit(benchmark::kMicrosecond);
+
+void BM_WheelsEnergyRatesSaturating(benchmark::State& state) {
+  const auto xs = rate_states(1.3);
+  std::size_t k = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(att::wheels_min_energy_from_state(xs[k++ % xs.size()], 1.5, 1.0, 0.1).energy);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_WheelsEnergyRatesSaturating)->Unit(benchmark::kMillisecond)->Iterations(32);
 
 }  // namespace

@@ -640,6 +640,134 @@ shooting_outcome shoot_energy(const Eigen::Vector2d& x0, double T, double k, int
   return out;
 }
 
+// Shooting on a fixed pattern of segment kinds (saturated and unsaturated alternating), for long
+// saturated arcs (large kT), where p6 of eq. (2.23) grows like e^{k tau} and single shooting
+// cannot reach x(T) = 0: unknowns p5, p6(0) and the durations but the last; one condition at each
+// junction and x(T) = 0. p6 is never carried forward through a saturated arc of duration d: at
+// its exit q6 = sg fixes p6_end = 2 sg - k y_end, and the costate equation over the arc,
+//     p6_start - e^{-kd} p6_end - (p5 + k sg)(1 - e^{-kd}) / k = 0,
+// is imposed in this stable (decaying) form. The guess: the non-saturating extremal (eq. 2.29),
+// its pattern and durations from where |u3| > 1.
+struct pattern_guess {
+  std::vector<int> kinds;
+  std::vector<double> starts;  // where each piece begins
+  double p5 = 0.0, p6_0 = 0.0;
+};
+
+// The pattern of the non-saturating extremal (eq. 2.29): its pieces where |u3| > 1.
+pattern_guess unsaturated_pattern_guess(const Eigen::Vector2d& x0, double T, double k) {
+  const double b = x0(1);
+  const auto c0 = unsaturated_costate(x0(0), b, T);
+  std::vector<int> kinds;
+  std::vector<double> starts;  // where each piece of the guess begins
+  {
+    const energy_extremal ex{k, b, c0[0]};
+    const extremal_point z0{x0(0), x0(1), c0[1]};
+    constexpr int samples = 2048;
+    for (int i = 0; i < samples; ++i) {
+      const double t = T * (i + 0.5) / samples;
+      const double u = ex.q6(ex.advance(z0, 0, t));
+      const int kind = u > 1.0 ? 1 : (u < -1.0 ? -1 : 0);
+      if (kinds.empty() || kind != kinds.back()) {
+        if (!kinds.empty() && kind != 0 && kinds.back() != 0) {  // -1 -> +1 directly: insert a free piece
+          kinds.push_back(0);
+          starts.push_back(T * i / samples);
+        }
+        kinds.push_back(kind);
+        starts.push_back(T * i / samples);
+      }
+    }
+  }
+  return {kinds, starts, c0[0], c0[1]};
+}
+
+shooting_outcome shoot_pattern(const Eigen::Vector2d& x0, double T, double k, const pattern_guess& g, int& iterations) {
+  shooting_outcome out;
+  out.method = "pattern shooting on (p5, p6(0), durations) with the saturated arcs' costate in decaying form";
+  const double b = x0(1);
+  const std::vector<int>& kinds = g.kinds;
+  const int n = static_cast<int>(kinds.size());
+  if (n < 2) return out;  // the guess does not saturate: nothing for this method
+  Eigen::VectorXd v(n + 1);
+  v(0) = g.p5;
+  v(1) = g.p6_0;
+  for (int j = 0; j + 1 < n; ++j) v(2 + j) = g.starts[j + 1] - g.starts[j];
+  // The extremal for the unknowns v; segments split so that k * duration <= 1 on saturated arcs,
+  // each piece starting from the p6 of the stable backward form.
+  auto evaluate = [&](const Eigen::VectorXd& w, Eigen::VectorXd* r, extremal_run* run) {
+    const double p5 = w(0);
+    std::vector<double> d(n);
+    double used = 0.0;
+    for (int j = 0; j + 1 < n; ++j) {
+      d[j] = w(2 + j);
+      if (!(d[j] > 0.0)) return false;
+      used += d[j];
+    }
+    d[n - 1] = T - used;
+    if (!(d[n - 1] > 0.0)) return false;
+    const energy_extremal ex{k, b, p5};
+    extremal_point z{x0(0), x0(1), w(1)};
+    if (r) r->resize(n + 1);
+    int ri = 0;
+    double t = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const int kind = kinds[j];
+      if (kind == 0) {
+        if (run) {
+          run->segments.push_back({t, d[j], 0, z.x5, z.x6, z.p6});
+          run->energy += ex.energy(z, 0, d[j]);
+        }
+        z = ex.advance(z, 0, d[j]);
+        if (j + 1 < n && r) (*r)(ri++) = ex.q6(z) - kinds[j + 1];
+      } else {
+        const double sg = kind, p6_start = z.p6, fixed = (p5 + k * sg) / k;
+        extremal_point end = ex.advance(z, kind, d[j]);
+        const double p6_end = j + 1 < n ? 2.0 * sg - k * (end.x6 - b) : nan;
+        if (j + 1 < n && r)
+          (*r)(ri++) = p6_start - std::exp(-k * d[j]) * p6_end + fixed * std::expm1(-k * d[j]);
+        if (run) {
+          const int pieces = std::max(1, static_cast<int>(std::ceil(k * d[j])));
+          for (int i = 0; i < pieces; ++i) {
+            const double s0 = d[j] * i / pieces;
+            extremal_point zi = ex.advance(z, kind, s0);
+            // p6 at s0: from the exit (stable) except on a final arc, whose exit is free.
+            zi.p6 = j + 1 < n ? fixed + (p6_end - fixed) * std::exp(-k * (d[j] - s0))
+                              : fixed + (p6_start - fixed) * std::exp(k * s0);
+            run->segments.push_back({t + s0, d[j] / pieces, kind, zi.x5, zi.x6, zi.p6});
+            run->energy += ex.energy(zi, kind, d[j] / pieces);
+          }
+        }
+        z = end;
+        z.p6 = p6_end;
+      }
+      t += d[j];
+    }
+    if (r) r->tail<2>() << z.x5, z.x6;
+    if (run) {
+      run->ok = true;
+      run->xf = {z.x5, z.x6};
+    }
+    return std::isfinite(z.x5) && std::isfinite(z.x6);
+  };
+  Eigen::VectorXd r;
+  out.converged = newton_fd([&](const Eigen::VectorXd& w, Eigen::VectorXd& rr) { return evaluate(w, &rr, nullptr); }, v, r,
+                            1e-14 * (1.0 + x0.norm()), 60, iterations);
+  out.miss = r.size() ? r.norm() : inf;
+  out.p5 = v(0);
+  out.p6_0 = v(1);
+  out.iterations = iterations;
+  if (out.converged) out.converged = evaluate(v, nullptr, &out.run);
+  // The pattern was a guess: accept only an extremal that keeps u3 = sat(q6) on every piece.
+  const energy_extremal ex{k, b, out.p5};
+  for (const auto& seg : out.run.segments) {
+    for (int i = 0; i <= 8 && out.converged; ++i) {
+      const double q = ex.q6(ex.advance({seg.x5, seg.x6, seg.p6}, seg.kind, seg.duration * i / 8));
+      if (seg.kind == 0 ? std::abs(q) > 1.0 + 1e-8 : seg.kind * q < 1.0 - 1e-8) out.converged = false;
+    }
+  }
+  return out;
+}
+
 // Single shooting from the non-saturating costate; near the time-optimal limit the Mode I.2 / II.2
 // relation; otherwise multiple shooting.
 shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, double k, int& steps) {
@@ -671,6 +799,13 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
     o.iterations = total;
     o.method = "Mode I.2 / II.2 relation in tau2 (near the time-optimal limit)";
     if (o.converged) return o;
+  }
+  {
+    int it = 0;
+    auto r = shoot_pattern(x0, T, k, unsaturated_pattern_guess(x0, T, k), it);
+    total += it;
+    r.iterations = total;
+    if (r.converged) return r;
   }
   for (int M = std::clamp(static_cast<int>(std::ceil(k * T / 1.5)), 2, 32); M <= 64; M *= 2) {
     auto r = shoot_energy(x0, T, k, M, guess);

@@ -342,6 +342,42 @@ TEST(WheelsPitchEnergy, ExactSolutionsCarryTheirEvidence) {
   EXPECT_GE(saturated, std::max(1, primer::test::trials(400) / 10));  // the sample reaches saturation
 }
 
+// Regression: long saturated arcs at large kT with |k x6| > 0.7 (cases from a random scan where
+// shooting on (p5, p6(0)) and multiple shooting stopped with |x(T)| > 0: p6 grows like
+// e^{k tau} on a saturated arc, e^{100} and more here). Solved now by shooting on the pattern with
+// the saturated arcs' costate equation in decaying form; checked by the PMP evidence (sufficient:
+// the problem is convex) and by quadrature of the control applied to eq. (2.5).
+TEST(WheelsPitchEnergy, LongSaturatedArcsAtLargeKT) {
+  struct scan_case {
+    double x5, x6, T, k;
+  };
+  for (const auto& c : {scan_case{-0.37357050349320686, -0.25915226388464763, 55.378222492842916, 3.2671473073253958},
+                        scan_case{5.6835051229359781, 0.4281677736380966, 82.472587967205399, 1.5517571759213482},
+                        scan_case{3.3369682831331766, 0.7094072239899758, 107.19786004977568, 1.0873820552169118},
+                        scan_case{-0.31339694259016548, -0.1169800169793125, 85.817515833438875, 7.4667742974575875}}) {
+    const auto s = att::wheels_pitch_energy_optimal(c.x5, c.x6, c.T, c.k);
+    ASSERT_EQ(s.summary.status, status::optimal) << c.x5 << " " << c.x6 << ": " << s.summary.report();
+    EXPECT_NE(s.mode, "unsaturated");
+    EXPECT_LE(s.terminal_miss, 1e-10);
+    EXPECT_LE(s.summary.max_condition_violation, 1e-9);
+    EXPECT_LE(s.summary.switching_residual, 1e-9);
+    // E = int u (u - k y) = int (x6')^2 + k b3^2 / 2 by the midpoint rule on the evaluators; the
+    // control applied to eq. (2.5) by RK4 comes to rest.
+    double e1 = 0, e2 = 0;
+    const int n = 40000;
+    for (int i = 0; i < n; ++i) {
+      const double t = (i + 0.5) * c.T / n, u = s.control(t), y = s.state(t)(1) - c.x6;
+      e1 += u * (u - c.k * y) * c.T / n;
+      e2 += (u - c.k * y) * (u - c.k * y) * c.T / n;
+    }
+    EXPECT_TRUE(near(e1, s.energy, 1e-4, 1e-7)) << c.x5;
+    EXPECT_TRUE(near(e2 + 0.5 * c.k * c.x6 * c.x6, s.energy, 1e-4, 1e-7)) << c.x5;
+    const Eigen::Vector2d xf =
+        integrate(Eigen::Vector2d(c.x5, c.x6), c.k, c.x6, 0.0, c.T, [&](double t) { return s.control(t); }, 100000);
+    EXPECT_LE(xf.norm(), 1e-5) << c.x5;
+  }
+}
+
 TEST(WheelsPitchEnergy, NearTheTimeOptimalLimit) {
   for (double T : {1.0, 3.0})
     for (double f : {0.999, 0.99999, 1.0}) {
