@@ -82,7 +82,8 @@ std::vector<Eigen::Vector4d> rate_states(double factor) {
   std::uniform_real_distribution<double> ux(-1.0, 1.0);
   std::vector<Eigen::Vector4d> out;
   while (out.size() < 16) {
-    const Eigen::Vector4d d(ux(rng), ux(rng), ux(rng), ux(rng));
+    // Small enough that k |b_i| < 1 (otherwise infeasible, and no radius is computed).
+    const Eigen::Vector4d d = 0.1 * Eigen::Vector4d(ux(rng), ux(rng), ux(rng), ux(rng));
     const Eigen::Vector4d x0 = factor / att::wheels_min_energy_from_state(d, 1.5, 1.0, 0.1).max_control * d;
     if (att::wheels_min_energy_from_state(x0, 1.5, 1.0, 0.1).summary.status == primer::solve::status::optimal)
       out.push_back(x0);
