@@ -2,7 +2,8 @@
 // seed's first-order relations, over 256 fixed random initial states in [-0.3, 0.3]^4, c = 0.1.
 // Fuel-optimal: 256 states (angles in [-0.3, 0.3], rates in [-0.1, 0.1]) with T = 1.5 times their
 // minimum settling time; the exact costate Newton (certified, duality gap), the seed's Appendix
-// I.2, and the independent GLPK linear program (1000 cells) used by the tests.
+// I.2, and the independent GLPK linear program (1000 cells) used by the tests. Long manoeuvres:
+// the same states at 10 T_min, and Fig. 1.14's state held for T = 20, 30, 60.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -88,6 +89,23 @@ void BM_RollYawFuelExact(benchmark::State& state) {
   run_cases(state, cs, [](const fuel_case& c) { return att::roll_yaw_fuel_optimal(c.x0, 0.1, c.T).cost; });
 }
 BENCHMARK(BM_RollYawFuelExact)->Unit(benchmark::kMicrosecond);
+
+// Long manoeuvres: the same states held for 10 T_min (c T about 0.6-1.3), and Fig. 1.14's state
+// for T = 20, 30, 60 (singular optima).
+void BM_RollYawFuelLong(benchmark::State& state) {
+  auto cs = fuel_cases();
+  for (auto& c : cs) c.T *= 10.0 / 1.5;
+  run_cases(state, cs, [](const fuel_case& c) { return att::roll_yaw_fuel_optimal(c.x0, 0.1, c.T).cost; });
+}
+BENCHMARK(BM_RollYawFuelLong)->Unit(benchmark::kMicrosecond);
+
+void BM_RollYawFuelFigure114Long(benchmark::State& state) {
+  const std::vector<fuel_case> cs = {{Eigen::Vector4d(0.103, 0, 0.100, 0), 20.0},
+                                     {Eigen::Vector4d(0.103, 0, 0.100, 0), 30.0},
+                                     {Eigen::Vector4d(0.103, 0, 0.100, 0), 60.0}};
+  run_cases(state, cs, [](const fuel_case& c) { return att::roll_yaw_fuel_optimal(c.x0, 0.1, c.T).cost; });
+}
+BENCHMARK(BM_RollYawFuelFigure114Long)->Unit(benchmark::kMicrosecond);
 
 void BM_RollYawFuelSeed(benchmark::State& state) {
   const auto cs = fuel_cases();

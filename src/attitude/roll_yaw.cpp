@@ -7,6 +7,7 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <random>
 
 #include "primer/attitude/detail/arc_sequences.hpp"
 #include "primer/attitude/pitch.hpp"
@@ -308,75 +309,171 @@ bool certify_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, const E
   return true;
 }
 
-// The singular fuel optimum: p2 = s1, p4 = s2 throughout (s_i = -sgn b_i, b1 = x2 - c x3,
-// b2 = x4 + c x1), so the costate is stationary on the circle of eq. (1.16): p1 = c s2,
-// p3 = -c s1. Every one-signed control u_i in s_i [0, 1] that reaches the origin is optimal with
-// fuel |b1| + |b2|; the canonical one coasts, burns channel i for |b_i| (which brings b_i to 0)
-// from a_i, and coasts again. Newton on (a1, a2) puts the angles at 0 at T. Returns false when no
-// such pair exists in [0, T - |b_i|].
-bool singular_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, double T, roll_yaw_solution& out) {
-  const double c = model.c;
-  const Eigen::Vector2d b(x0(1) - c * x0(2), x0(3) + c * x0(0));
-  const Eigen::Vector2d sgn(b(0) > 0 ? -1.0 : 1.0, b(1) > 0 ? -1.0 : 1.0);
-  const Eigen::Vector2d d = b.cwiseAbs();
-  if (d(0) > T || d(1) > T) return false;
-  auto arcs_for = [&](const Eigen::Vector2d& a) {
-    std::array<std::vector<std::pair<double, double>>, 2> ch;
-    for (int i = 0; i < 2; ++i) ch[i] = {{a(i), 0.0}, {d(i), sgn(i)}, {T - a(i) - d(i), 0.0}};
-    return merge(ch);
-  };
-  auto angles = [&](const Eigen::Vector2d& a) {
-    const auto arcs = arcs_for(a);
-    const Eigen::Vector4d xT = solve::flow_arcs(model, x0, controls_of(arcs), durations_of(arcs));
-    return Eigen::Vector2d(xT(0), xT(2));
-  };
-  // Start where each axis alone (c = 0) would brake: on the time-optimal switching curve.
-  Eigen::Vector2d a;
+// The body rates b1 = x2 - c x3, b2 = x4 + c x1 of eq. (2.7): b' = u under eq. (1.9).
+Eigen::Vector2d body_rates(const Eigen::Vector4d& x, double c) { return {x(1) - c * x(2), x(3) + c * x(0)}; }
+
+// The singular costate: (p2, p4) = (-sgn b1, -sgn b2) stationary, (p1, p3) = (c p4, -c p2).
+Eigen::Vector4d singular_costate(const Eigen::Vector4d& x0, double c) {
+  const Eigen::Vector2d b = body_rates(x0, c);
+  const double s1 = b(0) > 0 ? -1.0 : 1.0, s2 = b(1) > 0 ? -1.0 : 1.0;
+  return {c * s2, s1, -c * s1, s2};
+}
+
+// The singular fuel optimum: p2 = s1, p4 = s2 throughout (s_i = -sgn b_i), so the costate is
+// stationary on the circle of eq. (1.16) (p1 = c s2, p3 = -c s1) and the dual g(p0) = -p0 . x0
+// equals the bound |b1| + |b2|. Every one-signed control (u_i in s_i [0, 1]) that reaches the
+// origin is then optimal, and these form a convex family, usually infinite.
+//
+// Which members exist follows from z = x1 + i x3, b = b1 + i b2 (b' = U = u1 + i u2, z' = b - i c z):
+// with b(T) = 0, z(T) = e^{-icT} (z0 - int_0^T U(t) k(t) dt), k(t) = (e^{ict} - 1) / (ic) = t phi1(ict).
+// A burn of channel i on [a, a + e] contributes (s1 or i s2) (kappa(a + e) - kappa(a)),
+// kappa(t) = t^2 phi2(ict) (kappa' = k). Burns of total length d_i = |b_i| per channel empty b, and
+// z(T) = 0 is two real equations in the burn times. primer takes the fewest burns that solve them:
+// one per channel (two unknowns, the burn starts; enough at c = 0, where the angle moment
+// int u t of one burn spans all that any one-signed control reaches), else two per channel (six
+// unknowns: starts and the split of d_i; in the short-burn limit a channel's moment lies in
+// d_i conv{k(t)}, a circular segment, or the disc once c T >= 2 pi, every point of which is a
+// combination of two points of the arc). Gauss-Newton with minimum-norm steps on the exact
+// relation, from a few starts; the result is then checked by the exact flow of the arcs and the
+// maximum-principle certificate with the singular costate.
+struct burn_plan {
+  Eigen::Vector2d s, d;  // sign and total burn length per channel
+  // theta = (a_i1, e_i, a_i2) per channel: burns [a_i1, a_i1 + e_i] and [a_i2, a_i2 + d_i - e_i].
+};
+
+cplx kappa(double c, double t) {
+  cplx p1, p2;
+  phi12(cplx(0.0, c * t), p1, p2);
+  return t * t * p2;
+}
+cplx kernel(double c, double t) {
+  cplx p1, p2;
+  phi12(cplx(0.0, c * t), p1, p2);
+  return t * p1;
+}
+
+// The residual z0 - int U k (complex) of the burns theta and its Jacobian (2 x 6, real rows).
+cplx burn_residual(double c, const cplx& z0, const burn_plan& plan, const Eigen::Matrix<double, 6, 1>& th,
+                   Eigen::Matrix<double, 2, 6>* J) {
+  cplx r = z0;
   for (int i = 0; i < 2; ++i) {
-    const auto axis = pitch_fuel_optimal(x0(2 * i), x0(2 * i + 1), T);
-    a(i) = axis.arcs.size() > 1 && axis.arcs.front().u == 0.0 ? axis.arcs.front().duration : 0.5 * (T - d(i));
-    a(i) = std::clamp(a(i), 0.0, T - d(i));
-  }
-  Eigen::Vector2d F = angles(a);
-  const double scale = 1.0 + x0.norm();
-  for (int it = 0; it < 30 && F.norm() > 1e-14 * scale; ++it) {
-    // d x(T) / d a_i: the burn starts later and ends later.
-    Eigen::Matrix2d J;
-    for (int i = 0; i < 2; ++i) {
-      Eigen::Vector2d kick = Eigen::Vector2d::Zero();
-      kick(i) = sgn(i);
-      const Eigen::Vector4d bk = model.input() * kick;
-      const Eigen::Vector4d col = model.flow(T - a(i) - d(i), bk, Eigen::Vector2d::Zero()) -
-                                  model.flow(T - a(i), bk, Eigen::Vector2d::Zero());
-      J.col(i) << col(0), col(2);
+    const cplx f = i == 0 ? cplx(plan.s(0), 0.0) : cplx(0.0, plan.s(1));
+    const double a1 = th(3 * i), e = th(3 * i + 1), a2 = th(3 * i + 2), e2 = plan.d(i) - e;
+    r -= f * (kappa(c, a1 + e) - kappa(c, a1) + kappa(c, a2 + e2) - kappa(c, a2));
+    if (!J) continue;
+    const std::array<cplx, 3> col = {-f * (kernel(c, a1 + e) - kernel(c, a1)),
+                                     -f * (kernel(c, a1 + e) - kernel(c, a2 + e2)),
+                                     -f * (kernel(c, a2 + e2) - kernel(c, a2))};
+    for (int k = 0; k < 3; ++k) {
+      (*J)(0, 3 * i + k) = col[k].real();
+      (*J)(1, 3 * i + k) = col[k].imag();
     }
-    const Eigen::Vector2d step = J.colPivHouseholderQr().solve(-F);
+  }
+  return r;
+}
+
+// Keeps the burns inside [0, T], ordered, with 0 <= e_i <= d_i; `two` false holds e_i = d_i.
+void clamp_burns(const burn_plan& plan, double T, bool two, Eigen::Matrix<double, 6, 1>& th) {
+  for (int i = 0; i < 2; ++i) {
+    const double d = plan.d(i);
+    double& a1 = th(3 * i);
+    double& e = th(3 * i + 1);
+    double& a2 = th(3 * i + 2);
+    e = two ? std::clamp(e, 0.0, d) : d;
+    a1 = std::clamp(a1, 0.0, T - d);
+    a2 = two ? std::clamp(a2, a1 + e, T - (d - e)) : T - 0.0 * a2;
+  }
+}
+
+// Gauss-Newton (minimum-norm steps, backtracking, projected on the constraints) on the burns.
+bool solve_burns(double c, const cplx& z0, const burn_plan& plan, double T, bool two,
+                 Eigen::Matrix<double, 6, 1>& th, int& iterations) {
+  const double scale = 1.0 + std::abs(z0);
+  clamp_burns(plan, T, two, th);
+  Eigen::Matrix<double, 2, 6> J;
+  cplx r = burn_residual(c, z0, plan, th, &J);
+  for (int it = 0; it < 60; ++it, ++iterations) {
+    if (std::abs(r) <= 1e-15 * scale) return true;
+    if (!two) {  // only the burn starts move
+      J.col(1).setZero();
+      J.col(2).setZero();
+      J.col(4).setZero();
+      J.col(5).setZero();
+    }
+    const Eigen::Matrix<double, 6, 1> step = J.completeOrthogonalDecomposition().solve(Eigen::Vector2d(-r.real(), -r.imag()));
     if (!step.allFinite()) return false;
-    double lambda = 1.0;
     bool accepted = false;
-    for (int k = 0; k < 30 && !accepted; ++k, lambda *= 0.5) {
-      Eigen::Vector2d trial = a + lambda * step;
-      for (int i = 0; i < 2; ++i) trial(i) = std::clamp(trial(i), 0.0, T - d(i));
-      const Eigen::Vector2d Ft = angles(trial);
-      if (Ft.norm() < F.norm()) {
-        a = trial;
-        F = Ft;
+    for (double lambda = 1.0; lambda > 1e-6 && !accepted; lambda *= 0.5) {
+      Eigen::Matrix<double, 6, 1> trial = th + lambda * step;
+      clamp_burns(plan, T, two, trial);
+      const cplx rt = burn_residual(c, z0, plan, trial, nullptr);
+      if (std::abs(rt) < std::abs(r)) {
+        th = trial;
+        r = burn_residual(c, z0, plan, th, &J);
         accepted = true;
       }
     }
-    out.summary.iterations += 1;
     if (!accepted) break;
   }
-  if (F.norm() > 1e-12 * scale) return false;
-  const Eigen::Vector4d p0(c * sgn(1), sgn(0), -c * sgn(0), sgn(1));
-  const auto arcs = arcs_for(a);
-  const auto cert = solve::certify_arcs(model, x0, controls_of(arcs), durations_of(arcs), on_off, 0.0, false, 24,
-                                        std::optional<Eigen::Vector4d>(p0));
-  if (cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10) return false;
+  return std::abs(r) <= 1e-13 * scale;
+}
+
+bool singular_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, double T, roll_yaw_solution& out) {
+  const double c = model.c;
+  const Eigen::Vector2d b = body_rates(x0, c);
+  burn_plan plan;
+  plan.s << (b(0) > 0 ? -1.0 : 1.0), (b(1) > 0 ? -1.0 : 1.0);
+  plan.d = b.cwiseAbs();
+  if (plan.d(0) > T || plan.d(1) > T) return false;
+  const cplx z0(x0(0), x0(2));
+  // Starts: one burn per channel at a fraction f of the free time; two burns per channel, the
+  // halves at fractions (f1, f2).
+  Eigen::Matrix<double, 6, 1> th;
+  bool solved = false;
+  for (double f : {0.5, 0.1, 0.9, 0.3, 0.7}) {
+    for (int i = 0; i < 2; ++i) th.segment<3>(3 * i) << f * (T - plan.d(i)), plan.d(i), T;
+    if ((solved = solve_burns(c, z0, plan, T, false, th, out.summary.iterations))) break;
+  }
+  for (double f1 : {0.0, 0.25, 0.5, 0.75}) {
+    for (double f2 : {1.0, 0.75, 0.5}) {
+      if (solved) break;
+      for (int i = 0; i < 2; ++i) {
+        const double h = 0.5 * plan.d(i), free = T - plan.d(i);
+        th.segment<3>(3 * i) << f1 * free, h, h + f2 * free;
+      }
+      solved = solve_burns(c, z0, plan, T, true, th, out.summary.iterations);
+    }
+  }
+  // Then fixed pseudo-random starts (positions and splits), the same on every call.
+  std::mt19937 rng(1968);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int k = 0; k < 32 && !solved; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const double e = unit(rng) * plan.d(i), free = T - plan.d(i), f1 = unit(rng);
+      th.segment<3>(3 * i) << f1 * free, e, e + (f1 + (1.0 - f1) * unit(rng)) * free;
+    }
+    solved = solve_burns(c, z0, plan, T, true, th, out.summary.iterations);
+  }
+  if (!solved) return false;
+  std::array<std::vector<std::pair<double, double>>, 2> ch;
+  for (int i = 0; i < 2; ++i) {
+    const double a1 = th(3 * i), e = th(3 * i + 1), a2 = th(3 * i + 2), e2 = plan.d(i) - e;
+    ch[i] = {{a1, 0.0}, {e, plan.s(i)}, {a2 - a1 - e, 0.0}, {e2, plan.s(i)}, {T - a2 - e2, 0.0}};
+    for (auto& piece : ch[i]) piece.first = std::max(0.0, piece.first);
+  }
+  const auto arcs = merge(ch);
+  const auto u = controls_of(arcs);
+  const auto tau = durations_of(arcs);
+  const double miss = solve::flow_arcs(model, x0, u, tau).norm();
+  const Eigen::Vector4d p0 = singular_costate(x0, c);
+  // The certificate of the fuel problem itself, with the singular costate.
+  const auto cert = solve::certify_arcs(model, x0, u, tau, on_off, 0.0, false, 24, std::optional<Eigen::Vector4d>(p0));
+  if (miss > 1e-12 * (1.0 + x0.norm()) || cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10)
+    return false;
   out.arcs = arcs;
   out.costate0 = p0;
   out.singular = true;
-  out.summary.residual_norm = F.norm();
+  out.summary.residual_norm = miss;
   out.summary.hamiltonian_drift = cert.hamiltonian_drift;
   out.summary.max_condition_violation = cert.max_condition_violation;
   out.summary.switching_residual = cert.switching_residual;
@@ -609,7 +706,9 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     const auto r = solve::shoot_costate(roll_yaw_jets{cc}, x0, TT, on_off, p, costate_cells(cc, TT));
     s.summary.iterations += r.iterations;
     s.summary.residual_norm = r.miss;
-    return r.converged;
+    // A nearly tangent switching function (a short burn on a long coast) stalls the iteration at a
+    // miss of 1e-12 or so: still far inside the 1e-10 the result promises.
+    return r.converged || r.miss <= 1e-11 * (1.0 + x0.norm());
   };
   // Carries a solved p from parameter 0 to 1 of solve_at(lambda, p), with step control.
   auto march = [](const auto& solve_at, Eigen::Vector4d& p) {
@@ -627,23 +726,49 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     }
     return done == 1.0;
   };
-  // At T' (<= T): direct, then continued in c.
-  auto solve_at_duration = [&](double TT, Eigen::Vector4d& p) {
+  // At T' (<= T): direct, or continued in c.
+  auto direct = [&](double TT, Eigen::Vector4d& p) {
     p = decoupled_fuel_costate(x0, c, TT, 2);
-    if (attempt(c, TT, p)) return true;
+    return attempt(c, TT, p);
+  };
+  auto continued_in_c = [&](double TT, Eigen::Vector4d& p) {
     if (!(c > 0.0)) return false;
     p = decoupled_fuel_costate(x0, 0.0, TT, 0);
     return attempt(0.0, TT, p) && march([&](double l, Eigen::Vector4d& q) { return attempt(l * c, TT, q); }, p);
   };
   Eigen::Vector4d p0;
-  ok = solve_at_duration(T, p0);
-  std::string path = "Newton on p0 from the decoupled c = 0 solution (continued in c if needed)";
-  if (ok) ok = certify_fuel(dyn, x0, p0, T, s);
+  ok = direct(T, p0) && certify_fuel(dyn, x0, p0, T, s);
+  std::string path = "Newton on p0 from the decoupled c = 0 solution";
   if (!ok && singular_fuel(dyn, x0, T, s)) {
     ok = true;
     p0 = s.costate0;
-    path = "singular optimum (p2, p4 constant at +-1): one burn per channel of length |x2 - c x3|, "
-           "|x4 + c x1|";
+    path = "singular optimum (p2, p4 constant at +-1, fuel |x2 - c x3| + |x4 + c x1|): the one-signed control "
+           "with the fewest burns (one per channel, else two)";
+  }
+  if (!ok) {
+    ok = continued_in_c(T, p0) && certify_fuel(dyn, x0, p0, T, s);
+    path = "Newton on p0 from the decoupled c = 0 solution, continued in c";
+  }
+  if (!ok && T > 1.5 * s.min_settling_time) {
+    // Long manoeuvres that are not singular: the coupling turns the costate circle of eq. (1.16)
+    // through c T, far from the decoupled guess. Continuation in T from 1.5 T_min, where the
+    // direct start works.
+    const double T0 = 1.5 * s.min_settling_time;
+    ok = (direct(T0, p0) || continued_in_c(T0, p0)) &&
+         march([&](double l, Eigen::Vector4d& q) { return attempt(c, T0 + l * (T - T0), q); }, p0) &&
+         certify_fuel(dyn, x0, p0, T, s);
+    path = "Newton on p0 continued in T from 1.5 T_min";
+  }
+  if (!ok) {
+    // Near the singular region the optimal costate lies near the singular one: Newton from it,
+    // displaced along each axis.
+    const Eigen::Vector4d p_s = singular_costate(x0, c);
+    for (int k = 0; k < 8 && !ok; ++k) {
+      p0 = p_s;
+      p0(k / 2) += k % 2 ? -0.05 : 0.05;
+      ok = attempt(c, T, p0) && certify_fuel(dyn, x0, p0, T, s);
+    }
+    path = "Newton on p0 from the singular costate, displaced";
   }
   if (!ok) {
     const auto engine = roll_yaw_fuel_optimal_shooting(x0, c, T);

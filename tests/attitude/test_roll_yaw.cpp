@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <random>
 
@@ -375,3 +377,101 @@ TEST(RollYawFuelSeed, FirstOrderFuelErrorFallsLikeCSquared) {
 }
 
 }  // namespace
+
+// ---- Long manoeuvres (T up to 30 T_min, c T up to and beyond 2 pi) ----
+
+// The LP fuel of a long manoeuvre on enough cells that each is short against the orbit (c h small).
+double long_lp_fuel(const vec4& x0, double c, double T) {
+  const int cells = std::max(400, static_cast<int>(std::ceil(8.0 * T)));
+  const auto lp = fuel_lp(x0, c, T, cells);
+  return lp.value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
+// Fig. 1.14's angles x0 = (0.103, 0, 0.100, 0), c = 0.1, held for T = 20, 30, 60 (c T = 2, 3, 6):
+// the optimum is singular, fuel = |x2 - c x3| + |x4 + c x1| = 0.0203; the one-burn-per-channel
+// control does not reach the origin here, so these need the two-burn members.
+TEST(RollYawFuelLong, Figure114StateHeldTwentyThirtySixty) {
+  const vec4 x0(0.103, 0.0, 0.100, 0.0);
+  for (double T : {20.0, 30.0, 60.0}) {
+    const auto s = att::roll_yaw_fuel_optimal(x0, 0.1, T);
+    ASSERT_EQ(s.summary.status, status::optimal) << T << ": " << s.summary.reason;
+    EXPECT_TRUE(s.singular) << T;
+    EXPECT_TRUE(near(s.fuel, rate_bound(x0, 0.1), 1e-10)) << T;
+    EXPECT_LE(s.terminal_miss, 1e-10);
+    EXPECT_LE(std::abs(s.duality_gap), 1e-10 * s.fuel);
+    EXPECT_LE(s.summary.max_condition_violation, 1e-10);
+    EXPECT_LE(integrate_eq_1_9(0.1, x0, s.arcs).norm(), 1e-10) << T;
+    // Every burn one-signed: u1 >= 0, u2 <= 0 (b1 = -0.01 < 0, b2 = 0.0103 > 0).
+    for (const auto& a : s.arcs) {
+      EXPECT_GE(a.u(0), 0.0);
+      EXPECT_LE(a.u(1), 0.0);
+    }
+    const double lp = long_lp_fuel(x0, 0.1, T);
+    EXPECT_GE(lp, s.fuel - 1e-9) << T;
+    EXPECT_LE(lp - s.fuel, 1e-6) << T;
+  }
+}
+
+// A state whose body rates are zero, x2 = c x3, x4 = -c x1 (it circles the origin unforced): the
+// bound is 0, so the optimum can never be singular, however long T is; its fuel falls with T.
+TEST(RollYawFuelLong, ZeroBodyRateStateIsNeverSingular) {
+  const double c = 0.1;
+  const vec4 x0(0.1, c * 0.05, 0.05, -c * 0.1);
+  const double Tmin = att::roll_yaw_time_optimal(x0, c).settling_time;
+  double previous = std::numeric_limits<double>::infinity();
+  for (double f : {2.0, 10.0, 30.0}) {
+    const double T = f * Tmin;
+    const auto s = att::roll_yaw_fuel_optimal(x0, c, T);
+    ASSERT_EQ(s.summary.status, status::optimal) << f << ": " << s.summary.reason;
+    EXPECT_FALSE(s.singular);
+    EXPECT_GT(s.fuel, 1e-3);
+    EXPECT_LT(s.fuel, previous);
+    previous = s.fuel;
+    EXPECT_LE(s.terminal_miss, 1e-10);
+    EXPECT_LE(std::abs(s.duality_gap), 1e-10 * s.fuel) << f;
+    EXPECT_LE(s.summary.max_condition_violation, 1e-10);
+    const double lp = long_lp_fuel(x0, c, T);
+    EXPECT_GE(lp, s.fuel - 1e-9) << f;
+    EXPECT_LE(lp - s.fuel, 1e-3 * s.fuel) << f;
+  }
+}
+
+// Random states and T in [T_min, 30 T_min] for c = 0.05, 0.1, 0.3 (c T up to about 9): every
+// result certified (miss, maximum condition, duality gap), singular ones at the bound; a sample
+// against the LP.
+TEST(RollYawFuelLong, RandomStatesUpToThirtyMinimumTimes) {
+  std::mt19937_64 rng(4242);
+  std::uniform_real_distribution<double> ux(-0.3, 0.3), ur(-0.1, 0.1), uT(1.0, 30.0);
+  int singular = 0, regular = 0, compared = 0;
+  for (double c : {0.05, 0.1, 0.3}) {
+    for (int k = 0; k < primer::test::trials(60); ++k) {
+      const vec4 x0(ux(rng), ur(rng), ux(rng), ur(rng));
+      const double Tmin = att::roll_yaw_time_optimal(x0, c).settling_time;
+      const double T = Tmin * uT(rng);
+      const auto s = att::roll_yaw_fuel_optimal(x0, c, T);
+      ASSERT_EQ(s.summary.status, status::optimal)
+          << "c " << c << " x0 " << x0.transpose() << " T " << T << ": " << s.summary.reason;
+      EXPECT_LE(s.terminal_miss, 1e-10);
+      EXPECT_LE(s.summary.max_condition_violation, 1e-10);
+      EXPECT_LE(s.summary.switching_residual, 1e-10);
+      EXPECT_LE(std::abs(s.duality_gap), 1e-10 * std::max(1.0, s.fuel)) << x0.transpose() << " T " << T;
+      EXPECT_GE(s.fuel, rate_bound(x0, c) - 1e-12);
+      if (s.singular) {
+        ++singular;
+        EXPECT_TRUE(near(s.fuel, rate_bound(x0, c), 1e-10));
+      } else {
+        ++regular;
+      }
+      if (k % 12 == 0) {
+        ++compared;
+        EXPECT_LE(integrate_eq_1_9(c, x0, s.arcs).norm(), 1e-10);
+        const double lp = long_lp_fuel(x0, c, T);
+        EXPECT_GE(lp, s.fuel - 1e-9) << x0.transpose() << " T " << T;
+        EXPECT_LE(lp - s.fuel, 2e-3 * s.fuel + 1e-6) << x0.transpose() << " T " << T;
+      }
+    }
+  }
+  EXPECT_GT(singular, 0);
+  EXPECT_GT(regular, 0);
+  EXPECT_GT(compared, 0);
+}
