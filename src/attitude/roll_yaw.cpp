@@ -782,9 +782,10 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
       s.summary.status = solve::status::not_converged;
       const double bound = std::abs(x0(1) - c * x0(2)) + std::abs(x0(3) + c * x0(0));
       s.summary.reason = "no certified fuel-optimal control found (Newton on p0 from the decoupled solution, "
-                         "continuation in c, the one-burn-per-channel singular control, and the generic engine: " +
+                         "one and two burns per channel for a singular optimum, continuation in c and in T, starts "
+                         "near the singular costate, and the generic engine: " +
                          engine.summary.reason + "); every control needs fuel >= |x2 - c x3| + |x4 + c x1| = " +
-                         format_number(bound) + ", which the optimum attains on long manoeuvres (measured at c T = 2 and 3 for the seed's Fig. 1.14 state: a singular optimum)";
+                         format_number(bound) + ", the optimum exactly when a one-signed control reaches the origin";
       return finish();
     }
   }
