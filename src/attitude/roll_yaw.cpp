@@ -737,13 +737,22 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     return attempt(0.0, TT, p) && march([&](double l, Eigen::Vector4d& q) { return attempt(l * c, TT, q); }, p);
   };
   Eigen::Vector4d p0;
-  ok = direct(T, p0) && certify_fuel(dyn, x0, p0, T, s);
+  const std::string singular_path =
+      "singular optimum (p2, p4 constant at +-1, fuel |x2 - c x3| + |x4 + c x1|): the one-signed control with "
+      "the fewest burns (one per channel, else two)";
   std::string path = "Newton on p0 from the decoupled c = 0 solution";
-  if (!ok && singular_fuel(dyn, x0, T, s)) {
+  // Long manoeuvres are mostly singular, and the burn construction is cheap (closed form): first.
+  const bool long_manoeuvre = c * T > 1.5;
+  if (long_manoeuvre && singular_fuel(dyn, x0, T, s)) {
     ok = true;
     p0 = s.costate0;
-    path = "singular optimum (p2, p4 constant at +-1, fuel |x2 - c x3| + |x4 + c x1|): the one-signed control "
-           "with the fewest burns (one per channel, else two)";
+    path = singular_path;
+  }
+  if (!ok) ok = direct(T, p0) && certify_fuel(dyn, x0, p0, T, s);
+  if (!ok && !long_manoeuvre && singular_fuel(dyn, x0, T, s)) {
+    ok = true;
+    p0 = s.costate0;
+    path = singular_path;
   }
   if (!ok) {
     ok = continued_in_c(T, p0) && certify_fuel(dyn, x0, p0, T, s);
