@@ -1,2 +1,2 @@
-target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp wheels_pitch.cpp wheels_roll_yaw.cpp nonlinear.cpp
+target_sources(primer PRIVATE pitch.cpp roll_yaw.cpp wheels_pitch.cpp wheels_roll_yaw.cpp nonlinear.cpp wheels_nonlinear.cpp
                               problem_file.cpp)

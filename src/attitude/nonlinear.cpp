@@ -7,6 +7,8 @@
 
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
+#include "primer/solve/arcs.hpp"
+#include "primer/solve/lti.hpp"
 
 namespace primer::attitude {
 
@@ -286,27 +288,39 @@ plant_response apply_open_loop(const rigid_body& body, const vec6& x0, const std
   return res;
 }
 
-linear_time_optimal linear_time_optimal_control(const vec6& x0, double c) {
+solve::summary combine_axes(const solve::summary& ry, const solve::summary& p) {
+  if (ry.status != solve::status::optimal) return ry;
+  if (p.status != solve::status::optimal) return p;
+  solve::summary s = p;
+  s.reason = "roll/yaw: " + ry.reason + "; pitch: " + p.reason;
+  s.iterations = ry.iterations + p.iterations;
+  s.residual_norm = std::hypot(ry.residual_norm, p.residual_norm);
+  s.max_condition_violation = std::max(ry.max_condition_violation, p.max_condition_violation);
+  s.switching_residual = std::max(ry.switching_residual, p.switching_residual);
+  s.hamiltonian_drift = std::max(ry.hamiltonian_drift, p.hamiltonian_drift);
+  s.wall_time = ry.wall_time + p.wall_time;
+  return s;
+}
+
+namespace {
+
+// Both axes' controls merged, with the combined summary.
+linear_time_optimal merge_axes(const roll_yaw_solution& ry, const pitch_solution& pt) {
   linear_time_optimal out;
-  const auto ry = roll_yaw_time_optimal(x0.head<4>(), c);
-  const auto pt = pitch_time_optimal(x0(4), x0(5));
-  const bool ok = ry.summary.status == solve::status::optimal && pt.summary.status == solve::status::optimal;
-  out.summary = ry.summary.status != solve::status::optimal ? ry.summary : pt.summary;
-  if (ok) {
-    out.summary.reason = "roll/yaw: " + ry.summary.reason + "; pitch: " + pt.summary.reason;
-    out.summary.iterations = ry.summary.iterations + pt.summary.iterations;
-    out.summary.residual_norm = std::hypot(ry.summary.residual_norm, pt.summary.residual_norm);
-    out.summary.max_condition_violation =
-        std::max(ry.summary.max_condition_violation, pt.summary.max_condition_violation);
-    out.summary.switching_residual = std::max(ry.summary.switching_residual, pt.summary.switching_residual);
-    out.summary.hamiltonian_drift = std::max(ry.summary.hamiltonian_drift, pt.summary.hamiltonian_drift);
-    out.summary.wall_time = ry.summary.wall_time + pt.summary.wall_time;
-  }
-  if (!ok) return out;
+  out.summary = combine_axes(ry.summary, pt.summary);
+  if (out.summary.status != solve::status::optimal) return out;
   out.arcs = merge_arcs(ry.arcs, pt.arcs);
   out.settling_time = std::max(ry.settling_time, pt.settling_time);
   out.fuel = fuel_of(out.arcs);
   return out;
+}
+
+}  // namespace
+
+linear_time_optimal linear_time_optimal_control(const vec6& x0, double c) {
+  const auto ry = roll_yaw_time_optimal(x0.head<4>(), c);
+  const auto pt = pitch_time_optimal(x0(4), x0(5));
+  return merge_axes(ry, pt);
 }
 
 void closed_loop_options::validate() const {
@@ -320,8 +334,14 @@ void closed_loop_options::validate() const {
   plant.validate();
 }
 
-closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& x0,
-                                            const closed_loop_options& options) {
+namespace {
+
+// The receding-horizon loop shared by the time and fuel criteria: every sample period the linear
+// control of `solve(target, tau)` from the current plant state, its first h applied (or all of it
+// when it is shorter than h).
+template <class LinearSolve>
+closed_loop_result receding_horizon(const rigid_body& body, const vec6& x0, const closed_loop_options& options,
+                                    const char* what, LinearSolve&& linear_solve) {
   const auto start = std::chrono::steady_clock::now();
   body.validate();
   options.validate();
@@ -347,7 +367,7 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
       target.head<4>().setZero();
     if (std::abs(x(4)) <= options.angle_tolerance && std::abs(x(5)) <= options.rate_tolerance)
       target.tail<2>().setZero();
-    return linear_time_optimal_control(target, body.orbit.at(tau).rate);
+    return linear_solve(target, tau);
   };
 
   double t = 0.0;
@@ -359,7 +379,7 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
     if (max_abs_angle(x) <= options.angle_tolerance && max_abs_rate(x) <= options.rate_tolerance) {
       res.time = t;
       return finish(solve::status::optimal,
-                    "reached the tolerances after " + std::to_string(res.solves) + " linear time-optimal solves (" +
+                    "reached the tolerances after " + std::to_string(res.solves) + " linear " + what + " solves (" +
                         std::to_string(res.exact_finishes) + " applied to their end)");
     }
     if (t >= options.max_time) {
@@ -382,7 +402,8 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
     if (lin.summary.status != solve::status::optimal) {
       res.time = t;
       return finish(solve::status::not_converged,
-                    "linear time-optimal solve failed at tau = " + format_number(t) + ": " + lin.summary.reason);
+                    std::string("linear ") + what + " solve failed at tau = " + format_number(t) + ": " +
+                        lin.summary.reason);
     }
     if (res.solves == 1) {
       res.open_loop_settling_time = lin.settling_time;
@@ -423,6 +444,109 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
     x = step.x_final;
     res.x_final = x;
   }
+}
+
+}  // namespace
+
+linear_time_optimal linear_time_optimal_control(const rigid_body& body, const vec6& x0, double tau) {
+  body.validate();
+  const double c = body.orbit.at(tau).rate;
+  if (body.inertia_b == 1.0 && body.inertia_c == 1.0 && !body.gravity_gradient)
+    return linear_time_optimal_control(x0, c);  // the linearisation is eqs. (1.9)-(1.10) exactly
+  const linear_plant lin = linearise(body, tau);
+  // Roll/yaw: the 4 x 4 block, from the A = B = C solution's arcs.
+  solve::lti_model<4, 2> ry_model;
+  ry_model.a = lin.a.topLeftCorner<4, 4>();
+  ry_model.b = lin.b.topLeftCorner<4, 2>();
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const auto spherical = roll_yaw_time_optimal(x_ry, c);
+  const auto ry = roll_yaw_time_optimal(ry_model, x_ry,
+                                        spherical.summary.status == solve::status::optimal ? spherical.arcs
+                                                                                           : std::vector<jets_arc>{});
+  // Pitch: x6' = u3 / g (+ the gravity-gradient stiffness): switching-time Newton from the closed
+  // form of the scaled double integrator (exact without the gravity gradient), certified.
+  solve::lti_model<2, 1> p_model;
+  p_model.a = lin.a.bottomRightCorner<2, 2>();
+  p_model.b = lin.b.block<2, 1>(4, 2);
+  const Eigen::Vector2d x_p = x0.tail<2>();
+  const double g = 1.0 / p_model.b(1);
+  pitch_solution pt;
+  pt.summary.status = solve::status::optimal;
+  pt.summary.reason = "at rest";
+  if (!x_p.isZero(0.0)) {
+    const auto scaled = pitch_time_optimal(g * x_p(0), g * x_p(1));
+    std::vector<Eigen::Matrix<double, 1, 1>> u;
+    std::vector<double> d;
+    for (const auto& a : scaled.arcs) {
+      u.push_back(Eigen::Matrix<double, 1, 1>(a.u));
+      d.push_back(a.duration);
+    }
+    const auto r = solve::solve_durations(p_model, x_p, u, d);
+    const std::array<pmp::scalar_law, 1> law{pmp::scalar_law(-1, 1, 0, 0)};
+    const auto cert = r.converged ? solve::certify_arcs(p_model, x_p, u, r.durations, law, 1.0, true)
+                                  : solve::arc_certificate<2>{};
+    pt.summary.iterations = r.iterations;
+    if (!r.converged || !cert.determined || cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10) {
+      pt.summary.status = solve::status::not_converged;
+      pt.summary.reason = "pitch: switching-time Newton on the linearised pitch axis did not certify";
+    } else {
+      pt.summary.reason = "exact (general linear model): switching-time Newton, certified";
+      pt.summary.residual_norm = r.miss;
+      pt.summary.max_condition_violation = cert.max_condition_violation;
+      pt.summary.switching_residual = cert.switching_residual;
+      pt.summary.hamiltonian_drift = cert.hamiltonian_drift;
+      for (std::size_t j = 0; j < u.size(); ++j) {
+        if (r.durations[j] > 0.0) pt.arcs.push_back({r.durations[j], u[j](0)});
+        pt.settling_time += r.durations[j];
+      }
+    }
+  }
+  return merge_axes(ry, pt);
+}
+
+closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& x0,
+                                            const closed_loop_options& options) {
+  return receding_horizon(body, x0, options, "time-optimal", [&](const vec6& x, double tau) {
+    return options.model == loop_model::spherical ? linear_time_optimal_control(x, body.orbit.at(tau).rate)
+                                                  : linear_time_optimal_control(body, x, tau);
+  });
+}
+
+linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks) {
+  // An axis at rest needs no solve (and the fuel solvers' T check would be for nothing).
+  const bool ry_rest = x0.head<4>().isZero(0.0), p_rest = x0.tail<2>().isZero(0.0);
+  roll_yaw_solution ry;
+  ry.summary.status = solve::status::optimal;
+  ry.summary.reason = "at rest";
+  if (!ry_rest) {
+    ry = T > 0.0 ? roll_yaw_fuel_optimal(x0.head<4>(), c, T) : roll_yaw_solution{};
+    if (T <= 0.0 || ry.summary.status != solve::status::optimal) {
+      ry = roll_yaw_time_optimal(x0.head<4>(), c);
+      if (fallbacks) ++*fallbacks;
+    }
+  }
+  pitch_solution pt;
+  pt.summary.status = solve::status::optimal;
+  pt.summary.reason = "at rest";
+  if (!p_rest) {
+    pt = T > 0.0 ? pitch_fuel_optimal(x0(4), x0(5), T) : pitch_solution{};
+    if (T <= 0.0 || pt.summary.status != solve::status::optimal) {
+      pt = pitch_time_optimal(x0(4), x0(5));
+      if (fallbacks) ++*fallbacks;
+    }
+  }
+  return merge_axes(ry, pt);
+}
+
+closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& x0, double T,
+                                            const closed_loop_options& options) {
+  if (!(T > 0.0) || !std::isfinite(T)) throw_input_error(context, "T", "a finite settling time > 0", T);
+  int fallbacks = 0;
+  auto res = receding_horizon(body, x0, options, "fuel-optimal", [&](const vec6& x, double tau) {
+    return linear_fuel_optimal_control(x, body.orbit.at(tau).rate, T - tau, &fallbacks);
+  });
+  res.time_optimal_fallbacks = fallbacks;
+  return res;
 }
 
 vec6 seed_elliptic_free_response(double tau, double eps, const elliptic_free_constants& k) {

@@ -7,6 +7,7 @@
 #include "primer/attitude/nonlinear.hpp"
 #include "primer/attitude/pitch.hpp"
 #include "primer/attitude/roll_yaw.hpp"
+#include "primer/attitude/wheels_nonlinear.hpp"
 #include "primer/attitude/wheels_pitch.hpp"
 #include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
@@ -18,7 +19,8 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 const std::vector<std::string> accepted_keys = {
     "problem", "actuator", "axes", "criterion", "x0",          "T",       "c",           "k",
-    "method",  "model",    "plant", "loop",     "sample_period", "inertia", "eccentricity", "gravity_gradient"};
+    "method",  "model",    "plant", "loop",     "sample_period", "inertia", "eccentricity", "gravity_gradient",
+    "gyroscopic_coupling", "loop_model"};
 
 // Pitch response sampled along the arcs (both sides of every switch), exact.
 io::table trajectory(double x5, double x6, const std::vector<control_arc>& arcs) {
@@ -262,7 +264,7 @@ io::report wheels_roll_yaw_report(const std::string& crit, const std::string& me
 }
 
 struct six_axis_options {
-  std::string crit, plant, loop;
+  std::string crit, plant, loop, loop_model = "linearised";
   double c = 0.1, T = 0.0, sample_period = 0.05;
   rigid_body body;
 };
@@ -283,9 +285,16 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
   if (o.loop == "closed") {
     closed_loop_options cl;
     cl.sample_period = o.sample_period;
+    cl.model = o.loop_model == "spherical" ? loop_model::spherical : loop_model::linearised;
+    if (o.crit == "time") r.fields["loop_model"] = o.loop_model;
     cl.plant.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
-    const auto res = closed_loop_time_optimal(o.body, x0, cl);
-    record_outcome(r, res.summary, res.time);
+    const auto res = o.crit == "fuel" ? closed_loop_fuel_optimal(o.body, x0, o.T, cl)
+                                      : closed_loop_time_optimal(o.body, x0, cl);
+    if (o.crit == "fuel") {
+      r.fields["T"] = o.T;
+      r.fields["time_optimal_fallbacks"] = res.time_optimal_fallbacks;
+    }
+    record_outcome(r, res.summary, o.crit == "fuel" ? res.fuel : res.time);
     r.fields["sample_period"] = o.sample_period;
     r.fields["settling_time"] = res.time;
     r.fields["fuel"] = res.fuel;
@@ -343,6 +352,74 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
   pmp_checks(r, resp.miss);
   return r;
 }
+// The body of the six-state plant: inertia [A, B, C] (ratios to A), gravity gradient, orbit.
+rigid_body read_body(io::key_reader& keys, double c, bool elliptic) {
+  rigid_body body;
+  const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
+  // Principal moments of a rigid body obey the triangle inequalities.
+  for (int i = 0; i < 3; ++i)
+    if (inertia[i] > inertia[(i + 1) % 3] + inertia[(i + 2) % 3])
+      throw input_error("inertia", "attitude: 'inertia' [A, B, C] must satisfy the triangle inequalities of "
+                                   "principal moments (each <= the sum of the other two), got [" +
+                                       format_number(inertia[0]) + ", " + format_number(inertia[1]) + ", " +
+                                       format_number(inertia[2]) + "]");
+  body.inertia_b = inertia[1] / inertia[0];
+  body.inertia_c = inertia[2] / inertia[0];
+  body.gravity_gradient = keys.flag("gravity_gradient", false);
+  body.orbit.c = c;
+  body.orbit.eccentricity = elliptic ? keys.number("eccentricity", 0.0, 0.99, 0.0) : 0.0;
+  body.orbit.model = body.orbit.eccentricity > 0.0 ? orbit_rate_model::kepler : orbit_rate_model::circular;
+  body.validate();
+  return body;
+}
+
+// All six states with reaction wheels (section 2.2): the linear wheel optima of eqs. (2.4)-(2.5)
+// applied open loop to the wheel plant (nonlinear eqs. 1.4, 1.6 with the motors of eq. 2.1, or
+// its Jacobian).
+io::report wheels_all_report(const six_axis_options& o, const std::vector<double>& x0v, double k, bool gyroscopic) {
+  vec6 x0;
+  for (int i = 0; i < 6; ++i) x0(i) = x0v[i];
+  wheeled_body plant;
+  plant.body = o.body;
+  plant.k = k;
+  plant.gyroscopic_coupling = gyroscopic;
+  io::report r;
+  r.problem = "attitude";
+  warn_large_angles(r, x0v, {0, 2, 4}, {"x1", "x3", "x5"});
+  const Eigen::Vector2d b = wheels_initial_rates(x0.head<4>(), o.c);
+  r.fields = {{"actuator", "wheels"}, {"axes", "all"}, {"criterion", o.crit}, {"plant", o.plant},
+              {"loop", "open"},       {"c", o.c},      {"k", k},              {"x0", x0v},
+              {"inertia_ratios", {o.body.inertia_b, o.body.inertia_c}},
+              {"gravity_gradient", o.body.gravity_gradient}, {"gyroscopic_coupling", gyroscopic},
+              {"initial_body_rates", {b(0), b(1), x0(5)}},
+              {"units", "normalised (eq. 2.6): tau = t / t_m, t_m = sqrt(A R_a / (K_t V0)); u = V / V0; "
+                        "k = t_m K_t / (K_s I_w R_a); wheel speeds y = J / (K_s V0)"}};
+  const bool energy = o.crit == "energy";
+  if (energy) r.fields["T"] = o.T;
+  plant_options po;
+  po.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
+  po.sample_step = 0.05;
+  const auto s = wheels_open_loop(plant, x0, energy ? wheels_criterion::energy : wheels_criterion::time, o.T, po);
+  if (!record_outcome(r, s.summary, energy ? s.linear_energy : s.settling_time)) return r;
+  const auto& resp = s.response;
+  r.fields["mode"] = s.mode;
+  r.fields["settling_time"] = s.settling_time;
+  r.fields["energy"] = resp.energy;
+  if (energy) r.fields["linear_energy"] = s.linear_energy;
+  r.fields["switch_times"] = {{"u1", s.switch_times[0]}, {"u2", s.switch_times[1]}, {"u3", s.switch_times[2]}};
+  r.fields["terminal_miss"] = resp.miss;
+  r.fields["x_final"] = std::vector<double>(resp.z_final.data(), resp.z_final.data() + 6);
+  r.fields["wheel_speeds_final"] = std::vector<double>(resp.z_final.data() + 6, resp.z_final.data() + 9);
+  pmp_checks(r, resp.miss);
+  io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "x5", "x6", "y1", "y2", "y3"}, {}};
+  for (std::size_t j = 0; j < resp.trajectory.tau.size(); ++j) {
+    const vec6& x = resp.trajectory.x[j];
+    const Eigen::Vector3d& y = resp.wheel_speeds[j];
+    t.rows.push_back({resp.trajectory.tau[j], x(0), x(1), x(2), x(3), x(4), x(5), y(0), y(1), y(2)});
+  }
+  r.tables.push_back(t);
+  return r;
+}
 }  // namespace
 
 io::report solve_file(const io::json& doc) {
@@ -350,8 +427,7 @@ io::report solve_file(const io::json& doc) {
   keys.ignore("problem");
   const std::string actuator = keys.choice("actuator", {"jets", "wheels"}, "jets");
   const bool wheels = actuator == "wheels";
-  const std::string axes = wheels ? keys.choice("axes", {"pitch", "roll_yaw"}, "pitch")
-                                  : keys.choice("axes", {"pitch", "roll_yaw", "all"}, "pitch");
+  const std::string axes = keys.choice("axes", {"pitch", "roll_yaw", "all"}, "pitch");
   const std::string crit = wheels ? keys.choice("criterion", {"time", "energy"})
                                   : keys.choice("criterion", {"time", "fuel"});
   const std::string meth = keys.choice("method", {"closed_form", "shooting"}, "closed_form");
@@ -375,10 +451,29 @@ io::report solve_file(const io::json& doc) {
   only("k", wheels, "actuator: wheels (the motor damping of eq. 2.6)");
   for (const char* key : {"plant", "loop", "sample_period", "inertia", "eccentricity", "gravity_gradient"})
     only(key, axes == "all", "axes: all (the six-state nonlinear plant of eq. 1.6)");
+  only("gyroscopic_coupling", wheels && axes == "all", "actuator: wheels, axes: all (the wheel plant of section 2.2)");
+  only("eccentricity", !wheels, "actuator: jets (the wheel models of eqs. 2.4-2.5 assume a circular orbit)");
+  only("sample_period", !wheels, "actuator: jets with loop: closed (the wheels run open loop)");
+  only("loop_model", !wheels && axes == "all", "actuator: jets, axes: all, loop: closed, criterion: time");
   if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   if (wheels) {
     const double k = keys.number("k", 1e-6, 1e3, 1.0);
-    const double c = axes == "roll_yaw" ? keys.number("c", 0.0, 10.0, 0.1) : 0.0;
+    const double c = axes != "pitch" ? keys.number("c", 0.0, 10.0, 0.1) : 0.0;
+    if (axes == "all") {
+      six_axis_options o;
+      o.crit = crit;
+      o.T = T;
+      o.c = c;
+      o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
+      keys.choice("loop", {"open"}, "open");
+      if (meth != "closed_form" || model != "exact")
+        throw input_error("method", "attitude: actuator: wheels, axes: all uses the exact linear solvers (method: "
+                                    "closed_form, model: exact)");
+      o.body = read_body(keys, c, false);
+      const bool gyroscopic = keys.flag("gyroscopic_coupling", false);
+      keys.finish(accepted_keys);
+      return wheels_all_report(o, x0, k, gyroscopic);
+    }
     keys.finish(accepted_keys);
     return axes == "pitch" ? wheels_pitch_report(crit, meth, model, x0, T, k)
                            : wheels_roll_yaw_report(crit, meth, model, x0, c, T, k);
@@ -391,26 +486,13 @@ io::report solve_file(const io::json& doc) {
     o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
     o.loop = keys.choice("loop", {"open", "closed"}, "open");
     o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
-    if (o.loop == "closed" && crit != "time")
-      throw_input_error("attitude", "criterion", "time with loop: closed", "'" + crit + "'");
+    only("loop_model", o.loop == "closed" && crit == "time",
+         "loop: closed with criterion: time (the fuel loop re-solves eqs. 1.9-1.10)");
+    if (keys.has("loop_model")) o.loop_model = keys.choice("loop_model", {"linearised", "spherical"}, "linearised");
     if (meth != "closed_form" || model != "exact")
       throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "
                                   "model: exact)");
-    const auto inertia = keys.has("inertia") ? keys.vector("inertia", 3, 1e-12, inf) : std::vector<double>{1, 1, 1};
-    // Principal moments of a rigid body obey the triangle inequalities.
-    for (int i = 0; i < 3; ++i)
-      if (inertia[i] > inertia[(i + 1) % 3] + inertia[(i + 2) % 3])
-        throw input_error("inertia", "attitude: 'inertia' [A, B, C] must satisfy the triangle inequalities of "
-                                     "principal moments (each <= the sum of the other two), got [" +
-                                         format_number(inertia[0]) + ", " + format_number(inertia[1]) + ", " +
-                                         format_number(inertia[2]) + "]");
-    o.body.inertia_b = inertia[1] / inertia[0];
-    o.body.inertia_c = inertia[2] / inertia[0];
-    o.body.gravity_gradient = keys.flag("gravity_gradient", false);
-    o.body.orbit.c = o.c;
-    o.body.orbit.eccentricity = keys.number("eccentricity", 0.0, 0.99, 0.0);
-    o.body.orbit.model = o.body.orbit.eccentricity > 0.0 ? orbit_rate_model::kepler : orbit_rate_model::circular;
-    o.body.validate();
+    o.body = read_body(keys, o.c, true);
     keys.finish(accepted_keys);
     return six_axis_report(o, x0);
   }
@@ -503,6 +585,24 @@ std::vector<std::vector<std::string>> demo_rows() {
        closed.summary, closed.time,
        std::to_string(closed.solves) + " solves, fuel " + fmt(closed.fuel, "%.4f") + " (open loop " +
            fmt(closed.open_loop_fuel, "%.4f") + "), final error " + fmt(std::max(closed.angle_error, closed.rate_error), "%.1e"));
+  // Fuel, closed loop, from Fig. 1.14's x0 with T = 1.
+  vec6 x14n;
+  x14n << 0.103, 0.0, 0.100, 0.0, 0.100, 0.0;
+  const auto fuel_loop = closed_loop_fuel_optimal(body, x14n, 1.0);
+  push("nonlinear plant, fuel closed loop (Fig. 1.14)", "re-solve T - tau every 0.05", "(0.103, 0, 0.100, 0, 0.100, 0)",
+       "1", fuel_loop.summary, fuel_loop.fuel,
+       "settled at " + fmt(fuel_loop.time, "%.4f") + ", " + std::to_string(fuel_loop.solves) + " solves (" +
+           std::to_string(fuel_loop.time_optimal_fallbacks) + " time-optimal), open-loop fuel " +
+           fmt(fuel_loop.open_loop_fuel, "%.4f"));
+  // Reaction wheels on the nonlinear plant: Fig. 2.4's x0, k = 1.
+  vec6 x24n;
+  x24n << 0.074, 0.013, 0.134, -0.007, 0.100, 0.000;
+  wheeled_body wheels;
+  wheels.body = body;
+  const auto wl = wheels_open_loop(wheels, x24n, wheels_criterion::time);
+  push("wheels, nonlinear plant, open loop (Fig. 2.4)", "linear time-optimal wheel controls",
+       "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "-", wl.summary, wl.settling_time,
+       "mode " + wl.mode + ", nonlinear miss |x(T)| " + fmt(wl.response.miss, "%.2e"));
   return rows;
 }
 

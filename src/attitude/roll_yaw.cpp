@@ -12,6 +12,7 @@
 #include "primer/attitude/pitch.hpp"
 #include "primer/error.hpp"
 #include "primer/solve/arcs.hpp"
+#include "primer/solve/lti.hpp"
 #include "primer/solve/optimal_control.hpp"
 
 namespace primer::attitude {
@@ -453,24 +454,15 @@ std::vector<jets_arc> roll_yaw_decoupled_guess(const Eigen::Vector4d& x0) {
   return merge(channel);
 }
 
-roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, roll_yaw_model model) {
-  const auto start = std::chrono::steady_clock::now();
-  validate(x0, c);
-  const roll_yaw_jets dyn{c};
-  roll_yaw_solution s;
-  auto finish = [&]() -> roll_yaw_solution& {
-    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return s;
-  };
-  if (x0.isZero()) {
-    at_rest(s);
-    return finish();
-  }
+namespace {
 
-  // Exact: Newton on the switching times from the c = 0 solution; then every mode of Table 1.2
-  // from equal intervals; then the generic engine.
+// The certified time-optimal arcs of a roll/yaw model (jets, or any lti_model<4, 2>): Newton on
+// the switching times from `guess`; then every mode of Table 1.2 from equal intervals; then the
+// generic engine. false (with s.summary saying why) when none certifies.
+template <class Model>
+bool certified_time_optimal(const Model& dyn, const Eigen::Vector4d& x0, const std::vector<jets_arc>& guess,
+                            roll_yaw_solution& s) {
   bool ok = false;
-  const auto guess = roll_yaw_decoupled_guess(x0);
   if (!guess.empty()) ok = exact_from_guess(dyn, x0, guess, s);
   if (!ok) {
     double T = 0.0;
@@ -497,28 +489,69 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
   }
   if (!ok) {
     // The generic engine, then the exact durations from its arcs.
-    const auto engine = roll_yaw_time_optimal_shooting(x0, c);
+    const auto engine = detail::engine_time_optimal(dyn, x0);
     s.summary.iterations += engine.summary.iterations;
     if (engine.summary.status == solve::status::optimal) ok = exact_from_guess(dyn, x0, engine.arcs, s);
     if (!ok) {
       s.summary.status = solve::status::not_converged;
       s.summary.reason = "no certified time-optimal control found (switching-time Newton on every mode of "
                          "Table 1.2 and the generic engine: " + engine.summary.reason + ")";
-      return finish();
+      return false;
     }
   }
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+// The exact time-optimal solution of a roll/yaw model from a guess, its figures and `reason`.
+template <class Model>
+roll_yaw_solution exact_time_optimal(const Model& dyn, const Eigen::Vector4d& x0, const std::vector<jets_arc>& guess,
+                                     const char* reason) {
+  roll_yaw_solution s;
+  if (x0.isZero()) return at_rest(s);
+  if (!certified_time_optimal(dyn, x0, guess, s)) return s;
   fill_figures(s, dyn, x0);
   s.summary.status = solve::status::optimal;
-  s.summary.reason = "exact: switching-time Newton on eq. (1.24), certified by the maximum principle";
-  if (model == roll_yaw_model::exact) return finish();
+  s.summary.reason = reason;
+  return s;
+}
 
-  // Seed: the first-order relations of Appendix I.1, solved for tau1..tau4 by Newton from the
-  // exact intervals, in the exact solution's mode.
-  detail::seed_intervals(
-      s, dyn, x0, x0,
-      [c](int quadrant, int sub, const auto& tau) { return seed_state(quadrant, sub, tau, c); },
-      "Appendix I.1, eqs. (I.1)-(I.6)");
-  return finish();
+}  // namespace
+
+roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, roll_yaw_model model) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(x0, c);
+  const roll_yaw_jets dyn{c};
+  // Exact: Newton on the switching times from the c = 0 solution; then every mode of Table 1.2
+  // from equal intervals; then the generic engine.
+  roll_yaw_solution s = exact_time_optimal(dyn, x0, roll_yaw_decoupled_guess(x0),
+                                           "exact: switching-time Newton on eq. (1.24), certified by the maximum principle");
+  if (model == roll_yaw_model::seed && s.summary.status == solve::status::optimal && s.mode != "rest") {
+    // Seed: the first-order relations of Appendix I.1, solved for tau1..tau4 by Newton from the
+    // exact intervals, in the exact solution's mode.
+    detail::seed_intervals(
+        s, dyn, x0, x0,
+        [c](int quadrant, int sub, const auto& tau) { return seed_state(quadrant, sub, tau, c); },
+        "Appendix I.1, eqs. (I.1)-(I.6)");
+  }
+  s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0,
+                                        const std::vector<jets_arc>& guess) {
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
+  if (!model.a.allFinite() || !model.b.allFinite())
+    throw input_error("model", "attitude: the roll/yaw model's A and B must be finite");
+  roll_yaw_solution s = exact_time_optimal(model, x0, guess.empty() ? roll_yaw_decoupled_guess(x0) : guess,
+                                           "exact (general linear model): switching-time Newton on the "
+                                           "matrix-exponential flow, certified by the maximum principle");
+  s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
 }
 
 roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c) {

@@ -13,9 +13,12 @@
 #include <Eigen/Geometry>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <unsupported/Eigen/AutoDiff>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
+#include "primer/solve/lti.hpp"
+#include "support/lp.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -564,6 +567,21 @@ TEST(Validation, BadInputNamesTheField) {
 // Receding-horizon time-optimal control of the nonlinear plant from Fig. 1.9's initial state:
 // reaches the 1e-6 tolerances; the applied control, replayed on the independent quaternion body,
 // ends within the tolerances too.
+// The closed loop met its tolerances, and its applied control replayed on the independent
+// quaternion body ends (at the reported time) within them too. Returns the final (q, w).
+Eigen::Matrix<double, 7, 1> expect_settled_on_the_quaternion_body(const att::rigid_body& body, const vec6& x0,
+                                                                  const att::closed_loop_result& res) {
+  EXPECT_LE(res.angle_error, 1e-6);
+  EXPECT_LE(res.rate_error, 1e-6);
+  double tau = 0.0;
+  const quaternion_body qb{body};
+  const auto y = propagate_quaternion(qb, x0, res.applied, tau);
+  EXPECT_TRUE(near(tau, res.time, 1e-12));
+  const vec3 ang = qb.angles(tau, y);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(ang(i)), 1e-6 + 1e-9) << i;
+  return y;
+}
+
 TEST(ClosedLoop, ReachesTheToleranceFromFigure19) {
   att::rigid_body body;
   body.orbit.c = 0.1;
@@ -572,14 +590,7 @@ TEST(ClosedLoop, ReachesTheToleranceFromFigure19) {
   opt.sample_period = 0.05;
   const auto res = att::closed_loop_time_optimal(body, ex.x0, opt);
   ASSERT_EQ(res.summary.status, primer::solve::status::optimal) << res.summary.reason;
-  EXPECT_LE(res.angle_error, 1e-6);
-  EXPECT_LE(res.rate_error, 1e-6);
-  double tau = 0.0;
-  const quaternion_body qb{body};
-  const auto y = propagate_quaternion(qb, ex.x0, res.applied, tau);
-  EXPECT_TRUE(near(tau, res.time, 1e-12));
-  const vec3 ang = qb.angles(tau, y);
-  for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(ang(i)), 1e-6 + 1e-9) << i;
+  const auto y = expect_settled_on_the_quaternion_body(body, ex.x0, res);
   const vec3 w = y.tail<3>() - body.orbit.c * (body_from_reference(vec6::Zero()) * vec3::UnitZ());
   EXPECT_LE(w.lpNorm<Eigen::Infinity>(), 1e-5);
   // The feedback needs at least about the open-loop time, and at most that plus the time to
@@ -627,6 +638,148 @@ TEST(ClosedLoop, StopsAtMaxTimeWithAReason) {
   const auto res = att::closed_loop_time_optimal(body, figure_1_9().x0, opt);
   EXPECT_EQ(res.summary.status, primer::solve::status::not_converged);
   EXPECT_NE(res.summary.reason.find("max_time"), std::string::npos) << res.summary.reason;
+}
+
+// Receding-horizon fuel-optimal control from Fig. 1.14's state (c = 0.1, T = 1): reaches the
+// tolerances (checked on the independent quaternion body), applies on-off jet levels only, ends
+// near T, and spends about the open-loop fuel: the nonlinear miss of the open-loop control is
+// removed at a cost bounded by that of a double integrator (fuel 2 sqrt(a) per unit error a).
+TEST(ClosedLoop, FuelCriterionFromFigure114) {
+  att::rigid_body body;
+  body.orbit.c = 0.1;
+  const double T = 1.0;
+  const auto ex = figure_1_14();
+  att::closed_loop_options opt;
+  opt.sample_period = 0.05;
+  const auto res = att::closed_loop_fuel_optimal(body, ex.x0, T, opt);
+  ASSERT_EQ(res.summary.status, primer::solve::status::optimal) << res.summary.reason;
+  expect_settled_on_the_quaternion_body(body, ex.x0, res);
+  for (const auto& a : res.applied)
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::abs(a.u(i)) == 1.0 || a.u(i) == 0.0) << a.u.transpose();
+  // The open-loop figures are the linear fuel optimum's: fixed T and the solvers' fuel.
+  const auto ry = att::roll_yaw_fuel_optimal(ex.x0.head<4>(), 0.1, T);
+  const auto pf = att::pitch_fuel_optimal(ex.x0(4), ex.x0(5), T);
+  EXPECT_TRUE(near(res.open_loop_settling_time, T, 1e-12));
+  EXPECT_TRUE(near(res.open_loop_fuel, ry.fuel + pf.fuel, 1e-12));
+  const double bound = 3.0 * 2.0 * std::sqrt(res.open_loop_miss);
+  EXPECT_GT(res.time, T - opt.sample_period);
+  EXPECT_LT(res.time, T + bound + opt.sample_period);
+  EXPECT_LT(std::abs(res.fuel - res.open_loop_fuel), bound);
+  EXPECT_GE(res.time_optimal_fallbacks, 1);
+  // Against the time-optimal loop from the same state: slower, cheaper.
+  const auto fast = att::closed_loop_time_optimal(body, ex.x0, opt);
+  ASSERT_EQ(fast.summary.status, primer::solve::status::optimal);
+  EXPECT_LT(res.fuel, fast.fuel);
+  EXPECT_GT(res.time, fast.time);
+  std::printf("fuel closed loop: time %.6f (T %.1f), fuel %.6f (open loop %.6f, miss %.3e), %d solves, %d fallbacks;"
+              " time-optimal loop: time %.6f, fuel %.6f\n",
+              res.time, T, res.fuel, res.open_loop_fuel, res.open_loop_miss, res.solves, res.time_optimal_fallbacks,
+              fast.time, fast.fuel);
+}
+
+TEST(ClosedLoop, FuelCriterionRejectsANonPositiveT) {
+  att::rigid_body body;
+  try {
+    att::closed_loop_fuel_optimal(body, figure_1_14().x0, 0.0);
+    FAIL();
+  } catch (const primer::input_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'T'"), std::string::npos) << e.what();
+  }
+}
+
+// The generic linear model (solve/lti.hpp): its matrix-exponential flow of the sphere's roll/yaw
+// linearisation is the jets model's closed-form flow (eq. 1.9).
+TEST(GeneralLinearModel, FlowIsTheClosedFormOfEquation19ForASphere) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ux(-1.0, 1.0), ut(-2.0, 2.0);
+  att::rigid_body body;
+  body.orbit.c = 0.3;
+  const auto lin = att::linearise(body, 0.0);
+  primer::solve::lti_model<4, 2> m;
+  m.a = lin.a.topLeftCorner<4, 4>();
+  m.b = lin.b.topLeftCorner<4, 2>();
+  const att::roll_yaw_jets jets{0.3};
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector4d x(ux(rng), ux(rng), ux(rng), ux(rng));
+    const Eigen::Vector2d u(ux(rng), ux(rng));
+    const double t = ut(rng);
+    EXPECT_LT((m.flow(t, x, u) - jets.flow(t, x, u)).norm(), 1e-13);
+    EXPECT_LT((m.propagate(t, x) - jets.flow(t, x, Eigen::Vector2d::Zero())).norm(), 1e-13);
+  }
+}
+
+att::rigid_body asymmetric_body() {
+  att::rigid_body body;
+  body.inertia_b = 1.2;
+  body.inertia_c = 0.9;
+  body.gravity_gradient = true;
+  body.orbit.c = 0.1;
+  return body;
+}
+
+// The time-optimal control of the general-inertia linearisation: it brings the linearised plant
+// (integrated by RKF78) to the origin, and the LP transcription of the roll/yaw block (GLPK, 240
+// cells; cell integrals by Eigen's matrix exponential of the 6 x 6 Jacobian) is infeasible 1 %
+// below its settling time and feasible 2 % above it.
+TEST(GeneralLinearModel, TimeOptimalReachesTheOriginAndIsBracketedByTheLP) {
+  const auto body = asymmetric_body();
+  const auto x0 = figure_1_9().x0;
+  const auto sol = att::linear_time_optimal_control(body, x0, 0.0);
+  ASSERT_EQ(sol.summary.status, primer::solve::status::optimal) << sol.summary.reason;
+  EXPECT_LE(sol.summary.max_condition_violation, 1e-10);
+  att::plant_options po;
+  po.model = att::plant_model::linearised;
+  po.integration = tight();
+  EXPECT_LT(att::apply_open_loop(body, x0, sol.arcs, po).miss, 1e-9);
+  const auto lin = att::linearise(body, 0.0);
+  const Eigen::Matrix4d A = lin.a.topLeftCorner<4, 4>();
+  const Eigen::Matrix<double, 4, 2> B = lin.b.topLeftCorner<4, 2>();
+  // The roll/yaw settling time: the end of the last arc with a non-zero roll or yaw command.
+  double t_ry = 0.0, t = 0.0;
+  for (const auto& a : sol.arcs) {
+    t += a.duration;
+    if (a.u.head<2>().cwiseAbs().sum() > 0.0) t_ry = t;
+  }
+  auto feasible = [&](double T) {
+    const int cells = 240;
+    const double h = T / cells;
+    Eigen::Matrix<double, 6, 6> g = Eigen::Matrix<double, 6, 6>::Zero();
+    g.topLeftCorner<4, 4>() = A * h;
+    g.topRightCorner<4, 2>() = B * h;
+    const Eigen::Matrix<double, 6, 6> e = g.exp();  // [[e^{Ah}, int_0^h e^{As} ds B], [0, I]]
+    const Eigen::Vector4d free = (A * T).exp() * x0.head<4>();
+    return primer::test::min_fuel_lp(free, cells, h, [&](int k) -> Eigen::MatrixXd {
+             return (A * (T - (k + 1) * h)).exp() * e.topRightCorner<4, 2>();
+           }).has_value();
+  };
+  EXPECT_FALSE(feasible(0.99 * t_ry));
+  EXPECT_TRUE(feasible(1.02 * t_ry));
+  const auto sphere = att::linear_time_optimal_control(x0, 0.1);
+  std::printf("general-inertia linear time-optimal: settling %.6f (roll/yaw %.6f; A = B = C model %.6f)\n",
+              sol.settling_time, t_ry, sphere.settling_time);
+}
+
+// Closed loop on an asymmetric body (B/A = 1.2, C/A = 0.9, gravity gradient): re-solving the
+// body's own linearisation settles faster than re-solving the A = B = C model.
+TEST(ClosedLoop, GeneralInertiaLinearisationSettlesFasterThanTheSphericalModel) {
+  const auto body = asymmetric_body();
+  const auto x0 = figure_1_9().x0;
+  att::closed_loop_options opt;
+  const auto own = att::closed_loop_time_optimal(body, x0, opt);
+  opt.model = att::loop_model::spherical;
+  const auto sphere = att::closed_loop_time_optimal(body, x0, opt);
+  ASSERT_EQ(own.summary.status, primer::solve::status::optimal) << own.summary.reason;
+  ASSERT_EQ(sphere.summary.status, primer::solve::status::optimal) << sphere.summary.reason;
+  for (const auto* r : {&own, &sphere}) {
+    EXPECT_LE(r->angle_error, 1e-6);
+    EXPECT_LE(r->rate_error, 1e-6);
+  }
+  EXPECT_LT(own.time, sphere.time);
+  EXPECT_LT(own.time, own.open_loop_settling_time + 2.0 * std::sqrt(own.open_loop_miss) + opt.sample_period);
+  std::printf("asymmetric closed loop: own linearisation time %.6f fuel %.6f (%d solves, open loop %.6f, miss %.2e); "
+              "A = B = C model time %.6f fuel %.6f (%d solves)\n",
+              own.time, own.fuel, own.solves, own.open_loop_settling_time, own.open_loop_miss, sphere.time, sphere.fuel,
+              sphere.solves);
 }
 
 }  // namespace

@@ -158,6 +158,43 @@ TEST(Cli, WheelsAndPlantKeysAreCheckedAndNamed) {
   EXPECT_LT(j["terminal_miss"].get<double>(), 0.05);
 }
 
+// Reaction wheels on all axes (Fig. 2.4's state): the nonlinear plant misses, its Jacobian does
+// not; the wheel keys are checked and named.
+TEST(Cli, WheelsOnTheNonlinearPlant) {
+  const auto r = run("solve " + example("wheels_all_nonlinear.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["terminal_miss"].get<double>(), 1e-3);
+  EXPECT_LT(j["terminal_miss"].get<double>(), 0.05);
+  EXPECT_EQ(j["switch_times"]["u3"].size(), 1u);
+  const auto lin = run("solve " + example("wheels_all_nonlinear.yaml") + " --set plant=linear --json");
+  ASSERT_EQ(lin.code, 0) << lin.out;
+  EXPECT_LT(nlohmann::json::parse(lin.out)["terminal_miss"].get<double>(), 1e-9);
+  auto field = [&](const std::string& args) {
+    const auto e = run("solve " + args + " --json");
+    EXPECT_EQ(e.code, 2) << args << ": " << e.out;
+    return nlohmann::json::parse(e.out).value("field", std::string());
+  };
+  // Minimum energy needs roll/yaw at rest in inertial space (eq. 2.18); Fig. 2.4's x0 is not.
+  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set criterion=energy --set T=2"), "x0");
+  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set loop=closed"), "loop");
+  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set eccentricity=0.1"), "eccentricity");
+  EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gyroscopic_coupling=true"), "gyroscopic_coupling");
+  EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set loop_model=spherical"), "loop_model");
+}
+
+// The fuel closed loop: cost is the fuel, settling near T.
+TEST(Cli, FuelClosedLoop) {
+  const auto r = run("solve " + example("all_fuel_closed_loop.yaml") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["cost"].get<double>(), j["fuel"].get<double>());
+  EXPECT_GT(j["settling_time"].get<double>(), 0.95);
+  EXPECT_LT(j["settling_time"].get<double>(), 1.2);
+  EXPECT_LE(j["final_angle_error"].get<double>(), 1e-6);
+  EXPECT_GE(j["time_optimal_fallbacks"].get<int>(), 1);
+}
+
 TEST(Cli, EveryAttitudeExampleSolves) {
   for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/attitude")) {
     const auto r = run("solve " + e.path().string() + " --json");

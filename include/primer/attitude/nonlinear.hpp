@@ -213,6 +213,11 @@ struct plant_response {
 plant_response apply_open_loop(const rigid_body& body, const vec6& x0, const std::vector<jet_arc>& arcs,
                                const plant_options& options = {}, double tau0 = 0.0);
 
+// The summary of a two-axis solve: the first non-optimal of (roll/yaw, pitch), or, when both are
+// optimal, both reasons, the iterations summed, the residual norms combined and the certificate
+// figures the worse of the two.
+solve::summary combine_axes(const solve::summary& roll_yaw, const solve::summary& pitch);
+
 // The linear time-optimal control of x0 (eqs. 1.9-1.10 at rate c): roll/yaw exact solver and the
 // pitch closed form, merged. summary: the worse of the two statuses.
 struct linear_time_optimal {
@@ -222,8 +227,20 @@ struct linear_time_optimal {
   double fuel = 0.0;
 };
 linear_time_optimal linear_time_optimal_control(const vec6& x0, double c);
+// The same for the body's own linearisation at tau (linearise(body, tau), jacobian; the elliptic
+// forcing f0 is left out, the rate frozen): roll/yaw by roll_yaw_time_optimal on the 4 x 4 block
+// (lti_model, matrix-exponential flow) from the A = B = C arcs, pitch by switching-time Newton from
+// the scaled closed form. For A = B = C without gravity gradient it is the function above.
+linear_time_optimal linear_time_optimal_control(const rigid_body& body, const vec6& x0, double tau);
+
+// The linear model a closed loop re-solves.
+enum class loop_model {
+  linearised,  // the body's own linearisation (linearise(), general inertia, gravity gradient)
+  spherical,   // eqs. (1.9)-(1.10), A = B = C, whatever the body (the seed's model)
+};
 
 struct closed_loop_options {
+  loop_model model = loop_model::linearised;  // time criterion; the fuel loop is spherical
   double sample_period = 0.05;     // h: re-solve interval
   double angle_tolerance = 1e-6;   // stop when max |x1|, |x3|, |x5| <= this ...
   double rate_tolerance = 1e-6;    // ... and max |x2|, |x4|, |x6| <= this
@@ -244,6 +261,7 @@ struct closed_loop_result {
   double fuel = 0.0;               // int (|u1| + |u2| + |u3|) dtau
   int solves = 0;                  // linear time-optimal solves
   int exact_finishes = 0;          // solves whose whole remaining control was applied (< h)
+  int time_optimal_fallbacks = 0;  // fuel loop: axis solves that fell back to time-optimal (T - tau too short)
   vec6 x_final = vec6::Zero();
   double angle_error = 0.0;        // max |x1|, |x3|, |x5| at the end
   double rate_error = 0.0;         // max |x2|, |x4|, |x6| at the end
@@ -255,12 +273,28 @@ struct closed_loop_result {
   double open_loop_miss = 0.0;     // |x(T)| of the plant under the open-loop control
 };
 
-// Every sample period h, solves the LINEAR time-optimal problem (eqs. 1.9-1.10, with the current
-// orbit rate c(tau) frozen, the seed's remark of section 1.7) from the current plant state and
+// Every sample period h, solves the LINEAR time-optimal problem (options.model: the body's
+// linearisation, or eqs. 1.9-1.10; with the current orbit rate c(tau) frozen, the seed's remark of
+// section 1.7) from the current plant state and
 // applies its first h. When the remaining linear settling time is below h, the whole remaining
 // control is applied exactly and the problem is re-solved at its end: near the origin this
 // replaces chattering by a sequence of exact finishes whose error falls quadratically.
 closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& x0,
+                                            const closed_loop_options& options = {});
+
+// The linear fuel-optimal control with settling time T (eq. 1.26: roll/yaw exact solver and the
+// pitch closed form of eqs. 1.30-1.34), axis by axis; an axis whose T is below its minimum
+// settling time (infeasible), whose fuel solve does not converge, or T <= 0, takes its
+// time-optimal control instead, counted in *fallbacks.
+// settling_time: the end of the merged control.
+linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks = nullptr);
+
+// Receding-horizon FUEL-optimal control of the nonlinear plant with the overall settling time T:
+// every sample period h the fixed-time fuel problem is re-solved with the remaining time T - tau
+// from the current state (linear_fuel_optimal_control, orbit rate frozen), its first h applied;
+// once T - tau is below an axis's minimum settling time that axis re-solves time-optimally, with
+// the exact finishes of closed_loop_time_optimal. The open-loop figures are the first solve's.
+closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& x0, double T,
                                             const closed_loop_options& options = {});
 
 // The free response of eq. (1.37) (seed form), in tau = cbar (t - t_p) units, for A = B = C and

@@ -27,6 +27,11 @@
 
 #include "primer/solve/summary.hpp"
 
+namespace primer::solve {
+template <int N, int M>
+struct lti_model;  // solve/lti.hpp
+}  // namespace primer::solve
+
 namespace primer::attitude {
 
 // The roll/yaw dynamics, both as a control-affine problem for the PMP engine and with its exact
@@ -110,6 +115,14 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c,
 // The same problem by the generic PMP engine alone (linear guess, homotopy, event-driven
 // shooting), with the engine's own evidence: the independent check of the exact path.
 roll_yaw_solution roll_yaw_time_optimal_shooting(const Eigen::Vector4d& x0, double c);
+
+// Time-optimal control (|u1|, |u2| <= 1) of a general roll/yaw model x' = A x + B u, e.g. the
+// general-inertia linearisation of attitude/nonlinear.hpp: switching-time Newton on the exact
+// matrix-exponential flow from `guess` (the decoupled guess when empty), then the modes of
+// Table 1.2, then the generic engine; certified by the maximum principle. mode is the Table 1.2
+// label of the switching sequence.
+roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0,
+                                        const std::vector<jets_arc>& guess = {});
 
 // Fuel-optimal roll/yaw control for settling time T. model exact: Newton on the initial costate
 // with the arcs built exactly from it (solve/arcs.hpp shoot_costate), so the number of switches

@@ -1,0 +1,204 @@
+#include "primer/attitude/wheels_nonlinear.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include "primer/attitude/wheels_pitch.hpp"
+#include "primer/attitude/wheels_roll_yaw.hpp"
+#include "primer/error.hpp"
+
+namespace primer::attitude {
+
+template Eigen::Matrix<double, 9, 1> wheeled_body::rate<double>(double, const vec9&, const Eigen::Vector3d&) const;
+
+namespace {
+
+constexpr const char* context = "attitude";
+
+// Merges sorted switch instants of the channels into the breaks of one program over [0, T].
+std::vector<double> merged_breaks(const std::array<std::vector<double>, 3>& switches, double T) {
+  std::vector<double> b{0.0, T};
+  for (const auto& ch : switches)
+    for (double t : ch)
+      if (t > 0.0 && t < T) b.push_back(t);
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end()), b.end());
+  return b;
+}
+
+std::vector<control_arc> pitch_arcs(const wheels_pitch_solution& s) {
+  std::vector<control_arc> arcs;
+  for (const auto& g : s.segments) arcs.push_back({g.duration, static_cast<double>(g.kind)});
+  return arcs;
+}
+
+}  // namespace
+
+void wheeled_body::validate() const {
+  body.validate();
+  if (!(k > 0.0) || !std::isfinite(k)) throw_input_error(context, "k", "a finite motor damping > 0", k);
+}
+
+Eigen::Vector3d wheeled_body::angular_momentum(double tau, const vec9& z) const {
+  const vec6 x = z.head<6>();
+  const Eigen::Vector3d w = body.body_rate(tau, x);
+  return Eigen::Vector3d(1.0, body.inertia_b, body.inertia_c).asDiagonal() * w + z.tail<3>() / k;
+}
+
+wheeled_linear_plant linearise(const wheeled_body& plant, double tau) {
+  plant.validate();
+  using ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 12, 1>>;
+  Eigen::Matrix<ad, 9, 1> z;
+  Eigen::Matrix<ad, 3, 1> u;
+  for (int i = 0; i < 9; ++i) z(i) = ad(0.0, 12, i);
+  for (int i = 0; i < 3; ++i) u(i) = ad(0.0, 12, 9 + i);
+  const Eigen::Matrix<ad, 9, 1> f = plant.rate<ad>(tau, z, u);
+  wheeled_linear_plant lin;
+  for (int i = 0; i < 9; ++i) {
+    lin.f0(i) = f(i).value();
+    lin.a.row(i) = f(i).derivatives().head<9>().transpose();
+    lin.b.row(i) = f(i).derivatives().tail<3>().transpose();
+  }
+  return lin;
+}
+
+wheel_voltage_program piecewise_constant(const std::vector<jet_arc>& arcs) {
+  wheel_voltage_program p;
+  std::vector<Eigen::Vector3d> values;
+  double t = 0.0;
+  p.breaks.push_back(0.0);
+  for (const auto& a : arcs) {
+    if (!(a.duration > 0.0)) continue;
+    p.breaks.push_back(t += a.duration);
+    values.push_back(a.u);
+  }
+  p.voltage = [values](double, std::size_t j) { return values.at(j); };
+  return p;
+}
+
+wheeled_response apply_open_loop(const wheeled_body& plant, const vec6& x0, const wheel_voltage_program& program,
+                                 const plant_options& options) {
+  plant.validate();
+  options.validate();
+  if (options.model == plant_model::seed_linear)
+    throw input_error("plant", "attitude: the wheel plant is nonlinear or linearised (its Jacobian); eq. (1.7)'s "
+                               "seed_linear form is defined for the jets only");
+  for (int i = 0; i < 6; ++i) require_finite(context, "x0[" + std::to_string(i) + "]", x0(i));
+  const auto& br = program.breaks;
+  if (br.empty() || br.front() != 0.0)
+    throw input_error("breaks", "attitude: a wheel voltage program starts at breaks[0] = 0");
+  for (std::size_t j = 1; j < br.size(); ++j)
+    if (!(br[j] > br[j - 1]) || !std::isfinite(br[j]))
+      throw_input_error(context, "breaks[" + std::to_string(j) + "]", "finite and > the previous break", br[j]);
+  if (br.size() > 1 && !program.voltage) throw input_error("voltage", "attitude: a wheel voltage program needs a voltage");
+
+  const bool nonlinear = options.model == plant_model::nonlinear;
+  const bool circular = plant.body.orbit.model == orbit_rate_model::circular;
+  wheeled_linear_plant lin;
+  if (!nonlinear && circular) lin = linearise(plant, 0.0);
+  using vec10 = Eigen::Matrix<double, 10, 1>;
+  wheeled_response res;
+  vec10 s = vec10::Zero();  // (z, energy)
+  s.head<6>() = x0;
+  auto record = [&](double t, const vec10& v) {
+    res.trajectory.tau.push_back(t);
+    res.trajectory.x.push_back(v.head<6>());
+    res.wheel_speeds.push_back(v.segment<3>(6));
+  };
+  record(0.0, s);
+  double t = 0.0;
+  for (std::size_t j = 0; j + 1 < br.size(); ++j) {
+    auto rhs = [&](double tt, const vec10& v, vec10& dv) {
+      const Eigen::Vector3d u = program.voltage(tt, j);
+      const vec9 z = v.head<9>();
+      if (nonlinear) {
+        dv.head<9>() = plant.rate<double>(tt, z, u);
+      } else {
+        const wheeled_linear_plant l = circular ? lin : linearise(plant, tt);
+        dv.head<9>() = l.f0 + l.a * z + l.b * u;
+      }
+      // Eq. (2.20) normalised: the motors' input power u (u + y).
+      dv(9) = u.dot(u + z.tail<3>());
+    };
+    ode::dense_trajectory<10> dense;
+    const bool sample = options.sample_step > 0.0;
+    const auto out = ode::integrate<10>(rhs, t, s, br[j + 1], options.integration, {}, sample ? &dense : nullptr);
+    res.steps += out.accepted_steps;
+    if (out.status != ode::status::completed) {
+      res.status = out.status;
+      res.reason = "integration stopped at tau = " + format_number(out.t) + ": " + ode::to_string(out.status);
+      s = out.x;
+      t = out.t;
+      break;
+    }
+    if (sample)
+      for (double q = t + options.sample_step; q < out.t; q += options.sample_step) record(q, dense.state(q));
+    s = out.x;
+    t = out.t;
+    record(t, s);
+  }
+  res.final_time = t;
+  res.z_final = s.head<9>();
+  res.energy = s(9);
+  res.miss = s.head<6>().norm();
+  return res;
+}
+
+wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& x0, wheels_criterion criterion,
+                                         double T, const plant_options& options) {
+  plant.validate();
+  const double k = plant.k, c = plant.body.orbit.at(0.0).rate;
+  const Eigen::Vector4d x0ry = x0.head<4>();
+  wheels_open_loop_result out;
+  if (criterion == wheels_criterion::time) {
+    const auto ry = wheels_time_optimal(x0ry, k, c);
+    const auto p = wheels_pitch_time_optimal(x0(4), x0(5), k);
+    out.summary = combine_axes(ry.summary, p.summary);
+    if (out.summary.status != solve::status::optimal) return out;
+    out.mode = ry.mode + " / " + p.mode;
+    out.settling_time = std::max(ry.settling_time, p.settling_time);
+    out.switch_times = {ry.switch_times[0], ry.switch_times[1], p.switch_times};
+    std::vector<jet_arc> arcs = merge_arcs(ry.arcs, pitch_arcs(p));
+    // After its settling time an axis holds the voltage that cancels the wheels' back-EMF.
+    const Eigen::Vector2d b = wheels_initial_rates(x0ry, c);
+    double start = 0.0;
+    for (auto& a : arcs) {
+      const double mid = start + 0.5 * a.duration;
+      if (mid > ry.settling_time) a.u.head<2>() = -k * b;
+      if (mid > p.settling_time) a.u(2) = -k * x0(5);
+      start += a.duration;
+    }
+    out.program = piecewise_constant(arcs);
+  } else {
+    const Eigen::Vector2d b = wheels_initial_rates(x0ry, c);
+    if (b.norm() > 1e-12 * (1.0 + x0ry.norm()))
+      throw input_error("x0", "attitude: criterion: energy with wheels starts roll/yaw from rest in inertial space "
+                              "(eq. 2.18): x2 = c x3 and x4 = -c x1, got initial body rates (" +
+                              format_number(b(0)) + ", " + format_number(b(1)) + ")");
+    const auto ry = wheels_min_energy(Eigen::Vector2d(x0(0), x0(2)), T, k, c);
+    const auto p = wheels_pitch_energy_optimal(x0(4), x0(5), T, k);
+    out.summary = combine_axes(ry.summary, p.summary);
+    if (out.summary.status != solve::status::optimal) return out;
+    out.mode = ry.mode + " / " + p.mode;
+    out.settling_time = T;
+    out.linear_energy = ry.energy + p.energy;
+    out.switch_times = {ry.switch_times[0], ry.switch_times[1], p.switch_times};
+    out.program.breaks = merged_breaks(out.switch_times, T);
+    // Both controls are continuous in tau (saturation of a continuous q), so no piece index is needed.
+    out.program.voltage = [ry, p, k, c](double tau, std::size_t) {
+      const Eigen::Vector2d u = wheels_energy_control(ry, k, c, tau);
+      return Eigen::Vector3d(u(0), u(1), p.control(tau));
+    };
+  }
+  out.response = apply_open_loop(plant, x0, out.program, options);
+  if (out.response.status != ode::status::completed) {
+    out.summary.status = solve::status::error;
+    out.summary.reason = out.response.reason;
+  }
+  return out;
+}
+
+}  // namespace primer::attitude
