@@ -479,6 +479,16 @@ elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant,
     } else {
       // At T within rounding of the minimum the equivalent problem is at its own minimum.
       out.exact = pitch_fuel_optimal(y(0), y(1), std::max(T, ty));
+      // The constant-rate control may end at the origin before T and rest there; on the forced
+      // plant the rest of [0, T] is part of the control (u3 = 0 until T).
+      double end = 0.0;
+      for (const auto& a : out.exact.arcs) end += a.duration;
+      if (end < T) {
+        if (!out.exact.arcs.empty() && out.exact.arcs.back().u == 0.0)
+          out.exact.arcs.back().duration += T - end;
+        else
+          out.exact.arcs.push_back({T - end, 0.0});
+      }
       out.exact.summary.residual_norm = elliptic_pitch_apply(plant, x0, out.exact.arcs).norm();
       out.exact.summary.reason = "closed form (eqs. 1.30-1.34) from the equivalent constant-rate state";
     }

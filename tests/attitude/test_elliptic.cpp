@@ -372,3 +372,35 @@ TEST(EllipticPitch, HoldingAgainstTheForcingAndTheGravityGradientCase) {
   EXPECT_FALSE(fuel_lp(pitch_block(p), x0, t.exact.settling_time * (1 - 2e-3), 2000).has_value());
   EXPECT_TRUE(fuel_lp(pitch_block(p), x0, t.exact.settling_time * (1 + 1e-2), 2000).has_value());
 }
+
+// The closed form on random orbits, fast ones included (c up to 1, where c' is comparable to the
+// jets' bound): every control reaches the origin at T on the forced plant (an early-ending
+// constant-rate control must rest until T), and a few are checked against the transcription.
+TEST(EllipticPitch, ClosedFormReachesTheOriginOnRandomOrbits) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> ua(-0.3, 0.3), ur(-0.1, 0.1), u01(0.0, 1.0);
+  const double rates[] = {0.1, 0.3, 1.0};
+  const int n = primer::test::trials(150);
+  for (int k = 0; k < n; ++k) {
+    const auto model = k % 2 ? att::orbit_rate_model::seed : att::orbit_rate_model::kepler;
+    const double c = rates[k % 3];
+    const auto p = plant_of(model, 0.49 * u01(rng), u01(rng) * 2 * M_PI / c, c);
+    const Eigen::Vector2d x0(ua(rng), ur(rng));
+    const auto t = att::elliptic_pitch_time_optimal(p, x0);
+    ASSERT_EQ(t.exact.summary.status, status::optimal) << t.exact.summary.reason;
+    EXPECT_LE(primer::attitude::elliptic_pitch_apply(p, x0, t.exact.arcs).norm(), 1e-10) << k;
+    const double T = (1.05 + u01(rng)) * t.exact.settling_time;
+    const auto f = att::elliptic_pitch_fuel_optimal(p, x0, T);
+    ASSERT_EQ(f.exact.summary.status, status::optimal) << f.exact.summary.reason;
+    double end = 0.0;
+    for (const auto& a : f.exact.arcs) end += a.duration;
+    EXPECT_TRUE(near(end, T, 1e-14)) << k;
+    EXPECT_LE(primer::attitude::elliptic_pitch_apply(p, x0, f.exact.arcs).norm(), 1e-10) << k;
+    if (k % 50 == 8) {
+      const auto lp = fuel_lp(pitch_block(p), x0, T, 2000);
+      ASSERT_TRUE(lp.has_value());
+      EXPECT_LE(f.exact.fuel, *lp + 1e-9) << k;
+      EXPECT_GE(f.exact.fuel, *lp - 2e-3 * *lp) << k;
+    }
+  }
+}
