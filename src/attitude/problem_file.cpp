@@ -677,7 +677,7 @@ std::vector<std::vector<std::string>> demo_rows() {
        "mode " + et.exact.mode + "; constant-rate replacement " + fmt(et.constant_rate.settling_time, "%.6f") +
            ", its miss on the time-varying plant " + fmt(et.constant_rate_miss, "%.2e"));
   const auto ef = elliptic_pitch_fuel_optimal(ell, Eigen::Vector2d(0.2, -0.05), 1.5);
-  push("pitch on an elliptic orbit, fuel-optimal (e = 0.2, c = 0.3)", "exact, time-varying (shooting)",
+  push("pitch on an elliptic orbit, fuel-optimal (e = 0.2, c = 0.3)", "exact, time-varying (closed form)",
        "(0.2, -0.05)", "1.5", ef.exact.summary, ef.exact.cost,
        "constant-rate replacement fuel " + fmt(ef.constant_rate.fuel, "%.6f") + ", its miss " +
            fmt(ef.constant_rate_miss, "%.2e"));
