@@ -275,6 +275,7 @@ bool settle_fixed_time(Solution& s, const Solution& fastest, double T, bool& at_
     const double Tmin = fastest.settling_time;
     s = fastest;
     s.min_settling_time = Tmin;
+    s.cost = s.fuel;  // the time-optimal control's fuel, the cost of the fixed-T problem
     s.summary.reason = "T equals the minimum settling time: the fuel-optimal control is the time-optimal one";
     at_minimum = true;
     return true;
@@ -395,12 +396,7 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& 
   auto& s = out.exact;
   s.settling_time = T;
   if (settle_fixed_time(s, fastest, T, at_minimum)) {
-    if (at_minimum) {
-      s.fuel = 0.0;
-      for (const auto& a : s.arcs) s.fuel += a.duration * (std::abs(a.u(0)) + std::abs(a.u(1)));
-      s.cost = s.fuel;
-      s.mode = fuel_optimal_mode_label(s.arcs);
-    }
+    if (at_minimum) s.mode = fuel_optimal_mode_label(s.arcs);
     return out;
   }
   // A singular constant-rate optimum (|p2| = |p4| = 1) is no start for the bang-off-bang shooting.
@@ -465,13 +461,11 @@ elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant,
   if (m == method::closed_form && pitch_is_forced_double_integrator(plant) &&
       fastest.summary.status == solve::status::optimal) {
     const auto start = std::chrono::steady_clock::now();
+    bool at_minimum = false;
+    if (!x0.isZero() && settle_fixed_time(out.exact, fastest, T, at_minimum)) return out;
     const double Tmin = x0.isZero() ? 0.0 : fastest.settling_time;
     const Eigen::Vector2d y = equivalent_pitch_state(plant, x0, T);
-    if (T < Tmin * (1.0 - 1e-12)) {
-      out.exact.summary.status = solve::status::infeasible;
-      out.exact.summary.reason = "T = " + format_number(T) + " is below the minimum settling time " +
-                                 format_number(Tmin) + " of the time-varying plant for this x0";
-    } else if (const double ty = pitch_min_settling_time(y(0), y(1)); ty > T * (1.0 + 1e-9)) {
+    if (const double ty = pitch_min_settling_time(y(0), y(1)); ty > T * (1.0 + 1e-9)) {
       // Reachable at Tmin but not at T: the jets cannot hold the pitch against the forcing -c'.
       out.exact.summary.status = solve::status::infeasible;
       out.exact.summary.reason = "T = " + format_number(T) + " is not reachable although above the minimum settling time " +
@@ -504,14 +498,7 @@ elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant,
     return out;
   }
   bool at_minimum = false;
-  if (!x0.isZero() && settle_fixed_time(s, fastest, T, at_minimum)) {
-    if (at_minimum) {
-      s.fuel = s.cost = 0.0;
-      for (const auto& a : s.arcs) s.fuel += a.duration * std::abs(a.u);
-      s.cost = s.fuel;
-    }
-    return out;
-  }
+  if (!x0.isZero() && settle_fixed_time(s, fastest, T, at_minimum)) return out;
   std::optional<Eigen::Vector2d> guess;
   if (out.constant_rate.summary.status == solve::status::optimal) guess = pitch_fuel_costate(out.constant_rate.arcs);
   auto r = shoot_time_varying<elliptic_pitch>(plant, x0, pitch_on_off, false, T, guess);
