@@ -480,6 +480,8 @@ TEST(RollYawFuelLong, RandomStatesUpToThirtyMinimumTimes) {
   EXPECT_GT(singular, 0);
   EXPECT_GT(regular, 0);
   EXPECT_GT(compared, 0);
-  // Measured: 4 of the 180 end not_converged (2 singular at c = 0.3, 2 regular at c = 0.05, 0.1).
-  EXPECT_LE(failed, primer::test::trials(180) / 30);
+  // Measured: 4 of the 180 end not_converged (2 singular at c = 0.3, 2 regular at c = 0.05, 0.1),
+  // one of them among the first three per c that the sanitizer pass runs: at most 1 in 30, and
+  // one in a scaled sample.
+  EXPECT_LE(failed, std::max(1, 3 * primer::test::trials(60) / 30));
 }

@@ -264,7 +264,9 @@ TEST(WheelsModes, RatesPointTwoUseTheSixModesOfAppendixII2) {
   const auto seen = modes_on_grid(vec2(0.2, 0.2), 0.8, n);
   for (const auto& m : seen) EXPECT_TRUE(stated.count(m)) << m;
   // On the full grid (256 states) every one of the six is used ("have to be used", App. II.2).
-  if (n == 8) EXPECT_EQ(seen, stated);
+  if (n == 8) {
+    EXPECT_EQ(seen, stated);
+  }
 }
 
 TEST(WheelsModes, TableII1HoldsForTheExactSolutions) {
@@ -332,10 +334,6 @@ transcription transcribe_state(const vec4& x0, double T, double k, double c, int
   }
   Q = (0.5 * (Q + Q.transpose())).eval();  // eval: Q.transpose() aliases Q
   return {Q, X};
-}
-
-transcription transcribe(const vec2& angles0, double T, double k, double c, int N) {
-  return transcribe_state(vec4(angles0(0), c * angles0(1), angles0(1), -c * angles0(0)), T, k, c, N);
 }
 
 // min w^T Q w subject to X w = 0 and |u| <= bound, by a primal active-set method: the cells in
@@ -745,7 +743,7 @@ TEST(WheelsEnergyRates, UncoupledAxesAreTwoPitchProblems) {
   std::mt19937_64 rng(22);
   std::uniform_real_distribution<double> uk(0.3, 2.0), ur(1.05, 2.0);
   int saturating = 0;
-  const int n = primer::test::trials(12);
+  const int n = primer::test::trials(12, 12);  // 30 ms each under the sanitizers
   for (int j = 0; j < n; ++j) {
     const double k = uk(rng);
     vec4 x0 = random_state(rng, 0.4);
@@ -778,7 +776,7 @@ TEST(WheelsEnergyRates, UncoupledAxesAreTwoPitchProblems) {
 TEST(WheelsEnergyRates, AgreesWithADirectTranscription) {
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> ut(1.0, 2.5);
-  const int n = primer::test::trials(6);
+  const int n = primer::test::trials(6, 6);  // 4 s each under the sanitizers
   int saturating = 0;
   for (int j = 0; j < n; ++j) {
     const double k = 1.0, c = 0.1, T = ut(rng);
@@ -813,7 +811,9 @@ TEST(WheelsEnergyRates, ReducesToTheZeroRateSolution) {
   for (double d : {1e-2, 1e-3, 1e-4}) {
     const auto s = att::wheels_min_energy_from_state(x_rest + vec4(0, d, 0, -d), T, k, c);
     const double err = std::abs(s.energy - ref.energy) + (s.costate0 - ref.costate0).norm();
-    if (prev > 0) EXPECT_LT(err, 0.2 * prev) << d;
+    if (prev > 0) {
+      EXPECT_LT(err, 0.2 * prev) << d;
+    }
     prev = err;
   }
   const auto same = att::wheels_min_energy_from_state(x_rest, T, k, c);

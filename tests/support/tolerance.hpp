@@ -30,7 +30,9 @@ inline ::testing::AssertionResult near(double actual, double expected, double rt
 }
 
 // A scale factor for the size of randomised test sets: PRIMER_TEST_SCALE=0.1 runs a tenth of the
-// trials (the sanitizer pass uses it); the default 1 runs the number the issue asks for.
+// trials (the sanitizer pass uses it); the default 1 runs the number the issue asks for. A test
+// that asserts its sample covers a region (some saturating cases, say) gives at_least: the
+// scaled run keeps that many, so the coverage check still means something.
 inline double trial_scale() {
   if (const char* s = std::getenv("PRIMER_TEST_SCALE")) {
     const double v = std::atof(s);
@@ -38,6 +40,8 @@ inline double trial_scale() {
   }
   return 1.0;
 }
-inline int trials(int n) { return std::max(1, static_cast<int>(n * trial_scale())); }
+inline int trials(int n, int at_least = 1) {
+  return std::max(std::min(n, at_least), static_cast<int>(n * trial_scale()));
+}
 
 }  // namespace primer::test
