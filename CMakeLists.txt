@@ -42,8 +42,10 @@ target_link_libraries(primer
   PUBLIC Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp Threads::Threads)
 # Each area lists its own sources (src/<area>/CMakeLists.txt).
-foreach(area core ode pmp solve orbit attitude io)
-  add_subdirectory(src/${area})
+foreach(area core ode pmp solve orbit attitude transfer thrust io)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
+    add_subdirectory(src/${area})
+  endif()
 endforeach()
 
 if(PRIMER_BUILD_APPS)

@@ -12,7 +12,7 @@ function(primer_add_test name)
                        PROPERTIES TIMEOUT 600)
 endfunction()
 
-foreach(area ode pmp solve orbit attitude io cli)
+foreach(area ode pmp solve orbit attitude transfer thrust io cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
