@@ -7,6 +7,8 @@
 PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
             libcli11-dev libgtest-dev libbenchmark-dev libglpk-dev gnuplot-nox
 JOBS ?= $(shell nproc)
+# ccache, where the machine has it, only shortens rebuilds; a fresh machine builds without it.
+LAUNCHER := $(if $(shell command -v ccache),-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 deps:
 	@missing=""; \
@@ -23,7 +25,7 @@ deps:
 	fi
 
 build: deps
-	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_TESTS=ON
+	cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_TESTS=ON $(LAUNCHER)
 	cmake --build build -j$(JOBS)
 
 demo: build
@@ -37,12 +39,12 @@ test: build
 # template-heavy sources take 4 times longer to compile. It takes longer than the Release suite
 # (measured 17 min for both from a clean clone), so CI runs it after `make test`.
 test-sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON $(LAUNCHER)
 	cmake --build build-asan -j$(JOBS)
 	PRIMER_TEST_SCALE=0.05 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)
 
 bench: deps
-	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCHMARKS=ON
+	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCHMARKS=ON $(LAUNCHER)
 	cmake --build build-bench -j$(JOBS)
 	for b in build-bench/bench/bench_*; do $$b; done
