@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "primer/attitude/detail/receding_horizon.hpp"
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
 #include "primer/solve/arcs.hpp"
@@ -15,36 +16,13 @@ namespace primer::attitude {
 template Eigen::Matrix<double, 6, 1> rigid_body::rate<double>(double, const vec6&,
                                                               const Eigen::Vector3d&) const;
 
+using detail::fuel_of;
+using detail::max_abs_angle;
+using detail::max_abs_rate;
+
 namespace {
 
 constexpr const char* context = "attitude";
-
-double fuel_of(const std::vector<jet_arc>& arcs) {
-  double f = 0.0;
-  for (const auto& a : arcs) f += a.duration * a.u.cwiseAbs().sum();
-  return f;
-}
-
-double total_duration(const std::vector<jet_arc>& arcs) {
-  double t = 0.0;
-  for (const auto& a : arcs) t += a.duration;
-  return t;
-}
-
-// The first `span` of the control (the whole control when it is shorter).
-std::vector<jet_arc> truncate(const std::vector<jet_arc>& arcs, double span) {
-  std::vector<jet_arc> out;
-  double left = span;
-  for (const auto& a : arcs) {
-    if (!(left > 0.0)) break;
-    out.push_back({std::min(a.duration, left), a.u});
-    left -= a.duration;
-  }
-  return out;
-}
-
-double max_abs_angle(const vec6& x) { return std::max({std::abs(x(0)), std::abs(x(2)), std::abs(x(4))}); }
-double max_abs_rate(const vec6& x) { return std::max({std::abs(x(1)), std::abs(x(3)), std::abs(x(5))}); }
 
 // The seed's constants of integration enter eq. (1.37) linearly; this is its roll/yaw part and
 // its derivative in tau.
@@ -336,114 +314,12 @@ void closed_loop_options::validate() const {
 
 namespace {
 
-// The receding-horizon loop shared by the time and fuel criteria: every sample period the linear
-// control of `solve(target, tau)` from the current plant state, its first h applied (or all of it
-// when it is shorter than h).
-template <class LinearSolve>
-closed_loop_result receding_horizon(const rigid_body& body, const vec6& x0, const closed_loop_options& options,
-                                    const char* what, LinearSolve&& linear_solve) {
-  const auto start = std::chrono::steady_clock::now();
-  body.validate();
-  options.validate();
-  for (int i = 0; i < 6; ++i) require_finite(context, "x0[" + std::to_string(i) + "]", x0(i));
-  closed_loop_result res;
-  auto finish = [&](solve::status st, std::string reason) -> closed_loop_result& {
-    res.summary.status = st;
-    res.summary.reason = std::move(reason);
-    res.angle_error = max_abs_angle(res.x_final);
-    res.rate_error = max_abs_rate(res.x_final);
-    res.fuel = fuel_of(res.applied);
-    res.summary.residual_norm = res.x_final.norm();
-    res.summary.evaluations = res.solves;
-    res.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return res;
+// The jets closed loop's plant: apply_open_loop from (tau, x).
+auto jets_plant(const rigid_body& body, const plant_options& options) {
+  return [&body, &options](const vec6& x, const std::vector<jet_arc>& arcs, double tau) {
+    const plant_response r = apply_open_loop(body, x, arcs, options, tau);
+    return detail::piece_of(r, r.x_final);
   };
-
-  // A sub-system within the tolerances is left alone: its linear solve would be for noise.
-  auto control_from = [&](const vec6& x, double tau) {
-    vec6 target = x;
-    if (std::max(std::abs(x(0)), std::abs(x(2))) <= options.angle_tolerance &&
-        std::max(std::abs(x(1)), std::abs(x(3))) <= options.rate_tolerance)
-      target.head<4>().setZero();
-    if (std::abs(x(4)) <= options.angle_tolerance && std::abs(x(5)) <= options.rate_tolerance)
-      target.tail<2>().setZero();
-    return linear_solve(target, tau);
-  };
-
-  double t = 0.0;
-  vec6 x = x0;
-  res.x_final = x;
-  res.trajectory.tau.push_back(t);
-  res.trajectory.x.push_back(x);
-  while (true) {
-    if (max_abs_angle(x) <= options.angle_tolerance && max_abs_rate(x) <= options.rate_tolerance) {
-      res.time = t;
-      return finish(solve::status::optimal,
-                    "reached the tolerances after " + std::to_string(res.solves) + " linear " + what + " solves (" +
-                        std::to_string(res.exact_finishes) + " applied to their end)");
-    }
-    if (t >= options.max_time) {
-      res.time = t;
-      return finish(solve::status::not_converged, "max_time " + format_number(options.max_time) +
-                                                      " reached before the tolerances");
-    }
-    if (res.solves >= options.max_solves) {
-      res.time = t;
-      return finish(solve::status::not_converged,
-                    "max_solves " + std::to_string(options.max_solves) + " reached before the tolerances");
-    }
-    const auto lin = control_from(x, t);
-    ++res.solves;
-    res.summary.iterations += lin.summary.iterations;
-    res.summary.max_condition_violation =
-        std::max(res.summary.max_condition_violation, lin.summary.max_condition_violation);
-    res.summary.switching_residual = std::max(res.summary.switching_residual, lin.summary.switching_residual);
-    res.summary.hamiltonian_drift = std::max(res.summary.hamiltonian_drift, lin.summary.hamiltonian_drift);
-    if (lin.summary.status != solve::status::optimal) {
-      res.time = t;
-      return finish(solve::status::not_converged,
-                    std::string("linear ") + what + " solve failed at tau = " + format_number(t) + ": " +
-                        lin.summary.reason);
-    }
-    if (res.solves == 1) {
-      res.open_loop_settling_time = lin.settling_time;
-      res.open_loop_fuel = lin.fuel;
-      res.open_loop_miss = apply_open_loop(body, x0, lin.arcs, options.plant).miss;
-    }
-    const double remaining = total_duration(lin.arcs);
-    std::vector<jet_arc> piece;
-    if (remaining <= options.sample_period) {
-      piece = lin.arcs;
-      ++res.exact_finishes;
-    } else {
-      piece = truncate(lin.arcs, options.sample_period);
-    }
-    if (piece.empty()) {
-      res.time = t;
-      return finish(solve::status::not_converged,
-                    "the linear solve returned no control outside the tolerances at tau = " + format_number(t));
-    }
-    const auto step = apply_open_loop(body, x, piece, options.plant, t);
-    if (step.status != ode::status::completed) {
-      res.time = step.final_time;
-      res.x_final = step.x_final;
-      return finish(solve::status::error, step.reason);
-    }
-    for (std::size_t k = 1; k < step.trajectory.tau.size(); ++k) {
-      res.trajectory.tau.push_back(step.trajectory.tau[k]);
-      res.trajectory.x.push_back(step.trajectory.x[k]);
-    }
-    for (const auto& a : piece) {
-      if (!res.applied.empty() && res.applied.back().u == a.u) {
-        res.applied.back().duration += a.duration;
-      } else {
-        res.applied.push_back(a);
-      }
-    }
-    t = step.final_time;
-    x = step.x_final;
-    res.x_final = x;
-  }
 }
 
 }  // namespace
@@ -506,10 +382,14 @@ linear_time_optimal linear_time_optimal_control(const rigid_body& body, const ve
 
 closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& x0,
                                             const closed_loop_options& options) {
-  return receding_horizon(body, x0, options, "time-optimal", [&](const vec6& x, double tau) {
-    return options.model == loop_model::spherical ? linear_time_optimal_control(x, body.orbit.at(tau).rate)
-                                                  : linear_time_optimal_control(body, x, tau);
-  });
+  body.validate();
+  return detail::receding_horizon(
+      x0, options, "time-optimal",
+      [&](const vec6& x, double tau) {
+        return options.model == loop_model::spherical ? linear_time_optimal_control(x, body.orbit.at(tau).rate)
+                                                      : linear_time_optimal_control(body, x, tau);
+      },
+      jets_plant(body, options.plant));
 }
 
 linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks) {
@@ -542,9 +422,13 @@ closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& 
                                             const closed_loop_options& options) {
   if (!(T > 0.0) || !std::isfinite(T)) throw_input_error(context, "T", "a finite settling time > 0", T);
   int fallbacks = 0;
-  auto res = receding_horizon(body, x0, options, "fuel-optimal", [&](const vec6& x, double tau) {
-    return linear_fuel_optimal_control(x, body.orbit.at(tau).rate, T - tau, &fallbacks);
-  });
+  body.validate();
+  auto res = detail::receding_horizon(
+      x0, options, "fuel-optimal",
+      [&](const vec6& x, double tau) {
+        return linear_fuel_optimal_control(x, body.orbit.at(tau).rate, T - tau, &fallbacks);
+      },
+      jets_plant(body, options.plant));
   res.time_optimal_fallbacks = fallbacks;
   return res;
 }

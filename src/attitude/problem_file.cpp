@@ -337,6 +337,26 @@ io::report elliptic_report(const std::string& axes, const std::string& crit, con
   return r;
 }
 
+// The figures of a closed loop (jets or wheels) against its open-loop ones, and its trajectory.
+void closed_loop_fields(io::report& r, const closed_loop_result& res, double sample_period, bool wheels) {
+  r.fields["sample_period"] = sample_period;
+  r.fields["settling_time"] = res.time;
+  r.fields["fuel"] = res.fuel;
+  if (wheels) r.fields["energy"] = res.energy;
+  r.fields["solves"] = res.solves;
+  r.fields["final_angle_error"] = res.angle_error;
+  r.fields["final_rate_error"] = res.rate_error;
+  r.fields["open_loop"] = {{"settling_time", res.open_loop_settling_time},
+                           {wheels ? "energy" : "fuel", wheels ? res.open_loop_energy : res.open_loop_fuel},
+                           {"terminal_miss", res.open_loop_miss}};
+  io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "x5", "x6"}, {}};
+  for (std::size_t j = 0; j < res.trajectory.tau.size(); ++j) {
+    const vec6& x = res.trajectory.x[j];
+    t.rows.push_back({res.trajectory.tau[j], x(0), x(1), x(2), x(3), x(4), x(5)});
+  }
+  r.tables.push_back(t);
+}
+
 struct six_axis_options {
   std::string crit, plant, loop, loop_model = "linearised";
   double c = 0.1, T = 0.0, sample_period = 0.05;
@@ -369,15 +389,7 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
       r.fields["time_optimal_fallbacks"] = res.time_optimal_fallbacks;
     }
     record_outcome(r, res.summary, o.crit == "fuel" ? res.fuel : res.time);
-    r.fields["sample_period"] = o.sample_period;
-    r.fields["settling_time"] = res.time;
-    r.fields["fuel"] = res.fuel;
-    r.fields["solves"] = res.solves;
-    r.fields["final_angle_error"] = res.angle_error;
-    r.fields["final_rate_error"] = res.rate_error;
-    r.fields["open_loop"] = {{"settling_time", res.open_loop_settling_time},
-                             {"fuel", res.open_loop_fuel},
-                             {"terminal_miss", res.open_loop_miss}};
+    closed_loop_fields(r, res, o.sample_period, false);
     return r;
   }
   // The linear optimum, both subsystems.
@@ -466,7 +478,7 @@ io::report wheels_all_report(const six_axis_options& o, const std::vector<double
   warn_large_angles(r, x0v, {0, 2, 4}, {"x1", "x3", "x5"});
   const Eigen::Vector2d b = wheels_initial_rates(x0.head<4>(), o.c);
   r.fields = {{"actuator", "wheels"}, {"axes", "all"}, {"criterion", o.crit}, {"plant", o.plant},
-              {"loop", "open"},       {"c", o.c},      {"k", k},              {"x0", x0v},
+              {"loop", o.loop},       {"c", o.c},      {"k", k},              {"x0", x0v},
               {"inertia_ratios", {o.body.inertia_b, o.body.inertia_c}},
               {"gravity_gradient", o.body.gravity_gradient}, {"gyroscopic_coupling", gyroscopic},
               {"initial_body_rates", {b(0), b(1), x0(5)}},
@@ -476,6 +488,15 @@ io::report wheels_all_report(const six_axis_options& o, const std::vector<double
   if (energy) r.fields["T"] = o.T;
   plant_options po;
   po.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
+  if (o.loop == "closed") {
+    closed_loop_options cl;
+    cl.sample_period = o.sample_period;
+    cl.plant = po;
+    const auto res = closed_loop_wheels_time_optimal(plant, x0, cl);
+    record_outcome(r, res.summary, res.time);
+    closed_loop_fields(r, res, o.sample_period, true);
+    return r;
+  }
   po.sample_step = 0.05;
   const auto s = wheels_open_loop(plant, x0, energy ? wheels_criterion::energy : wheels_criterion::time, o.T, po);
   if (!record_outcome(r, s.summary, energy ? s.linear_energy : s.settling_time)) return r;
@@ -541,7 +562,6 @@ io::report solve_file(const io::json& doc) {
     only(key, !wheels || axes == "all", "actuator: jets, or wheels with axes: all (the rigid body of eq. 1.6)");
   for (const char* key : {"orbit_rate", "perigee_time"})
     only(key, keys.has("eccentricity"), "an elliptic orbit (with 'eccentricity')");
-  only("sample_period", !wheels, "actuator: jets with loop: closed (the wheels run open loop)");
   only("loop_model", !wheels && axes == "all", "actuator: jets, axes: all, loop: closed, criterion: time");
   if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   if (wheels) {
@@ -553,7 +573,11 @@ io::report solve_file(const io::json& doc) {
       o.T = T;
       o.c = c;
       o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
-      keys.choice("loop", {"open"}, "open");
+      o.loop = keys.choice("loop", {"open", "closed"}, "open");
+      if (o.loop == "closed" && crit != "time")
+        throw input_error("loop", "attitude: actuator: wheels takes loop: closed with criterion: time only (the "
+                                  "minimum-energy loop is not built), got criterion: " + crit);
+      o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
       if (meth != "closed_form" || model != "exact")
         throw input_error("method", "attitude: actuator: wheels, axes: all uses the exact linear solvers (method: "
                                     "closed_form, model: exact)");
@@ -714,6 +738,11 @@ std::vector<std::vector<std::string>> demo_rows() {
   push("wheels, nonlinear plant, open loop (Fig. 2.4)", "linear time-optimal wheel controls",
        "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "-", wl.summary, wl.settling_time,
        "mode " + wl.mode + ", nonlinear miss |x(T)| " + fmt(wl.response.miss, "%.2e"));
+  const auto wc = closed_loop_wheels_time_optimal(wheels, x24n);
+  push("wheels, nonlinear plant, closed loop (Fig. 2.4)", "re-solve every 0.05 with b = L x + y / k",
+       "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "-", wc.summary, wc.time,
+       std::to_string(wc.solves) + " solves, energy " + fmt(wc.energy, "%.4f") + " (open loop " +
+           fmt(wc.open_loop_energy, "%.4f") + "), final error " + fmt(std::max(wc.angle_error, wc.rate_error), "%.1e"));
   return rows;
 }
 

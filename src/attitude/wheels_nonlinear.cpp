@@ -6,6 +6,7 @@
 
 #include <unsupported/Eigen/AutoDiff>
 
+#include "primer/attitude/detail/receding_horizon.hpp"
 #include "primer/attitude/wheels_pitch.hpp"
 #include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
@@ -32,6 +33,29 @@ std::vector<double> merged_breaks(const std::array<std::vector<double>, 3>& swit
 std::vector<control_arc> pitch_arcs(const wheels_pitch_solution& s) {
   std::vector<control_arc> arcs;
   for (const auto& g : s.segments) arcs.push_back({g.duration, static_cast<double>(g.kind)});
+  return arcs;
+}
+
+// The body rates b of eqs. (2.4)-(2.5) that the state (x, y) of the plant fixes: the invariant
+// y = k (b - L x) of the A = B = C plant (header), b = L x + y / k with L x the linearised body
+// rates (x2 - c x3, x4 + c x1, x6) of eq. (1.4). At the start (y = 0) this is eqs. (2.7)-(2.8).
+Eigen::Vector3d body_rates_of(const vec9& z, double c, double k) {
+  return Eigen::Vector3d(z(1) - c * z(2), z(3) + c * z(0), z(5)) + z.tail<3>() / k;
+}
+
+// Both axes' time-optimal arcs merged; after its settling time an axis holds the voltage that
+// cancels the wheels' back-EMF (u = -k b: zero motor torque), since with b != 0 the origin of
+// eqs. (2.4)-(2.5) is an equilibrium only under that voltage.
+std::vector<jet_arc> merge_wheel_axes(const roll_yaw_solution& ry, const wheels_pitch_solution& p,
+                                      const Eigen::Vector3d& b, double k) {
+  std::vector<jet_arc> arcs = merge_arcs(ry.arcs, pitch_arcs(p));
+  double start = 0.0;
+  for (auto& a : arcs) {
+    const double mid = start + 0.5 * a.duration;
+    if (mid > ry.settling_time) a.u.head<2>() = -k * b.head<2>();
+    if (mid > p.settling_time) a.u(2) = -k * b(2);
+    start += a.duration;
+  }
   return arcs;
 }
 
@@ -81,12 +105,20 @@ wheel_voltage_program piecewise_constant(const std::vector<jet_arc>& arcs) {
 
 wheeled_response apply_open_loop(const wheeled_body& plant, const vec6& x0, const wheel_voltage_program& program,
                                  const plant_options& options) {
+  vec9 z0 = vec9::Zero();
+  z0.head<6>() = x0;
+  return apply_open_loop(plant, z0, program, options, 0.0);
+}
+
+wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, const wheel_voltage_program& program,
+                                 const plant_options& options, double tau0) {
   plant.validate();
   options.validate();
   if (options.model == plant_model::seed_linear)
     throw input_error("plant", "attitude: the wheel plant is nonlinear or linearised (its Jacobian); eq. (1.7)'s "
                                "seed_linear form is defined for the jets only");
-  for (int i = 0; i < 6; ++i) require_finite(context, "x0[" + std::to_string(i) + "]", x0(i));
+  for (int i = 0; i < 9; ++i) require_finite(context, "x0[" + std::to_string(i) + "]", z0(i));
+  require_finite(context, "tau0", tau0);
   const auto& br = program.breaks;
   if (br.empty() || br.front() != 0.0)
     throw input_error("breaks", "attitude: a wheel voltage program starts at breaks[0] = 0");
@@ -102,17 +134,17 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec6& x0, cons
   using vec10 = Eigen::Matrix<double, 10, 1>;
   wheeled_response res;
   vec10 s = vec10::Zero();  // (z, energy)
-  s.head<6>() = x0;
+  s.head<9>() = z0;
   auto record = [&](double t, const vec10& v) {
     res.trajectory.tau.push_back(t);
     res.trajectory.x.push_back(v.head<6>());
     res.wheel_speeds.push_back(v.segment<3>(6));
   };
-  record(0.0, s);
-  double t = 0.0;
+  record(tau0, s);
+  double t = tau0;
   for (std::size_t j = 0; j + 1 < br.size(); ++j) {
     auto rhs = [&](double tt, const vec10& v, vec10& dv) {
-      const Eigen::Vector3d u = program.voltage(tt, j);
+      const Eigen::Vector3d u = program.voltage(tt - tau0, j);
       const vec9 z = v.head<9>();
       if (nonlinear) {
         dv.head<9>() = plant.rate<double>(tt, z, u);
@@ -125,7 +157,7 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec6& x0, cons
     };
     ode::dense_trajectory<10> dense;
     const bool sample = options.sample_step > 0.0;
-    const auto out = ode::integrate<10>(rhs, t, s, br[j + 1], options.integration, {}, sample ? &dense : nullptr);
+    const auto out = ode::integrate<10>(rhs, t, s, tau0 + br[j + 1], options.integration, {}, sample ? &dense : nullptr);
     res.steps += out.accepted_steps;
     if (out.status != ode::status::completed) {
       res.status = out.status;
@@ -161,17 +193,9 @@ wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& 
     out.mode = ry.mode + " / " + p.mode;
     out.settling_time = std::max(ry.settling_time, p.settling_time);
     out.switch_times = {ry.switch_times[0], ry.switch_times[1], p.switch_times};
-    std::vector<jet_arc> arcs = merge_arcs(ry.arcs, pitch_arcs(p));
-    // After its settling time an axis holds the voltage that cancels the wheels' back-EMF.
-    const Eigen::Vector2d b = wheels_initial_rates(x0ry, c);
-    double start = 0.0;
-    for (auto& a : arcs) {
-      const double mid = start + 0.5 * a.duration;
-      if (mid > ry.settling_time) a.u.head<2>() = -k * b;
-      if (mid > p.settling_time) a.u(2) = -k * x0(5);
-      start += a.duration;
-    }
-    out.program = piecewise_constant(arcs);
+    vec9 z0 = vec9::Zero();
+    z0.head<6>() = x0;
+    out.program = piecewise_constant(merge_wheel_axes(ry, p, body_rates_of(z0, c, k), k));
   } else {
     const Eigen::Vector2d b = wheels_initial_rates(x0ry, c);
     if (b.norm() > 1e-12 * (1.0 + x0ry.norm()))
@@ -199,6 +223,35 @@ wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& 
     out.summary.reason = out.response.reason;
   }
   return out;
+}
+
+linear_time_optimal wheels_linear_time_optimal(const wheeled_body& plant, const vec9& z, double tau) {
+  plant.validate();
+  const double k = plant.k, c = plant.body.orbit.at(tau).rate;
+  const Eigen::Vector3d b = body_rates_of(z, c, k);
+  const auto ry = wheels_time_optimal(z.head<4>(), k, c, roll_yaw_model::exact, Eigen::Vector2d(b.head<2>()));
+  const auto p = wheels_pitch_time_optimal(z(4), z(5), k, wheels_model::exact, b(2));
+  linear_time_optimal out;
+  out.summary = combine_axes(ry.summary, p.summary);
+  if (out.summary.status != solve::status::optimal) return out;
+  out.arcs = merge_wheel_axes(ry, p, b, k);
+  out.settling_time = std::max(ry.settling_time, p.settling_time);
+  out.fuel = detail::fuel_of(out.arcs);
+  return out;
+}
+
+closed_loop_result closed_loop_wheels_time_optimal(const wheeled_body& plant, const vec6& x0,
+                                                   const closed_loop_options& options) {
+  plant.validate();
+  vec9 z0 = vec9::Zero();
+  z0.head<6>() = x0;
+  return detail::receding_horizon(
+      z0, options, "wheels time-optimal",
+      [&](const vec9& z, double tau) { return wheels_linear_time_optimal(plant, z, tau); },
+      [&](const vec9& z, const std::vector<jet_arc>& arcs, double tau) {
+        const wheeled_response r = apply_open_loop(plant, z, piecewise_constant(arcs), options.plant, tau);
+        return detail::piece_of(r, r.z_final, r.energy);
+      });
 }
 
 }  // namespace primer::attitude

@@ -55,23 +55,24 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // ---- time-optimal ----------------------------------------------------------------------------
 
-// Mode I (u3 = -1 for tau1, +1 for tau2) of (x5, x6) with b3 = x6, |k x6| < 1. From y = x6 - b3,
-// y' = -k y + u3, y(0) = 0 and y(T) = -b3 the second interval follows from the first:
-//     e^{k tau2} = (2 - e^{-k tau1}) / (1 + k b3),
+// Mode I (u3 = -1 for tau1, +1 for tau2) of (x5, x6) with the body rate b3, |k b3| < 1. The wheel
+// speed y = x6 - b3 obeys y' = -k y + u3 from y0 = x6 - b3 (0 when the wheel starts at rest, the
+// seed's case b3 = x6) to y(T) = -b3, so the second interval follows from the first:
+//     e^{k tau2} = (2 - (1 + k y0) e^{-k tau1}) / (1 + k b3),
 // and tau1 is the root of the final angle x5(T)(tau1) = 0 (decreasing in tau1). Returns nothing
 // when Mode I does not apply (x5(T) < 0 already at the smallest admissible tau1).
-std::optional<std::array<double, 2>> mode_one_intervals(double x5, double x6, double k) {
-  const double b = x6;
-  const double kb = k * b;
+std::optional<std::array<double, 2>> mode_one_intervals(double x5, double x6, double k, double b) {
+  const double kb = k * b, ky0 = k * (x6 - b);
   if (!(std::abs(kb) < 1.0)) return std::nullopt;
   auto tau2_of = [&](double t1) {
-    return std::max(0.0, std::log((2.0 - std::exp(-k * t1)) / (1.0 + kb)) / k);
+    return std::max(0.0, std::log((2.0 - (1.0 + ky0) * std::exp(-k * t1)) / (1.0 + kb)) / k);
   };
   auto final_angle = [&](double t1) {
     const Eigen::Vector2d x1 = flow_v(k, t1, {x5, x6}, -1.0 + kb);
     return flow_v(k, tau2_of(t1), x1, 1.0 + kb)(0);
   };
-  const double lo = kb > 0.0 ? -std::log1p(-kb) / k : 0.0;
+  // tau2 >= 0 needs (1 + k y0) e^{-k tau1} <= 1 - k b3.
+  const double lo = 1.0 + ky0 > 0.0 ? std::max(0.0, std::log((1.0 + ky0) / (1.0 - kb)) / k) : 0.0;
   const double f_lo = final_angle(lo);
   if (f_lo < 0.0) return std::nullopt;
   if (f_lo == 0.0) return std::array<double, 2>{lo, tau2_of(lo)};
@@ -90,11 +91,11 @@ struct time_intervals {
 };
 
 // The time-optimal intervals of the general-x6 relation; nothing when the origin is unreachable.
-std::optional<time_intervals> time_optimal_intervals(double x5, double x6, double k) {
-  if (!(std::abs(k * x6) < 1.0)) return std::nullopt;
-  if (auto one = mode_one_intervals(x5, x6, k)) return time_intervals{1.0, (*one)[0], (*one)[1]};
-  // Mode II of (x5, x6) is Mode I of (-x5, -x6) (b3 = x6 changes sign with it).
-  if (auto two = mode_one_intervals(-x5, -x6, k)) return time_intervals{-1.0, (*two)[0], (*two)[1]};
+std::optional<time_intervals> time_optimal_intervals(double x5, double x6, double k, double b) {
+  if (!(std::abs(k * b) < 1.0)) return std::nullopt;
+  if (auto one = mode_one_intervals(x5, x6, k, b)) return time_intervals{1.0, (*one)[0], (*one)[1]};
+  // Mode II of (x5, x6, b3) is Mode I of (-x5, -x6, -b3).
+  if (auto two = mode_one_intervals(-x5, -x6, k, -b)) return time_intervals{-1.0, (*two)[0], (*two)[1]};
   return std::nullopt;
 }
 
@@ -122,8 +123,9 @@ wheels_pitch_solution rest_solution(double k) {
 
 // Builds the bang-bang solution from its intervals and certifies it with p6 = P6 e^{k tau} +
 // p5 / k (eq. 2.14): p6(tau1) = 0 at the switch, H(T) = 0, sgn p6 = u3 on every arc.
-void fill_time_solution(wheels_pitch_solution& s, double x5, double x6, double k, const time_intervals& iv) {
-  const double b = x6, sg = iv.sign;
+void fill_time_solution(wheels_pitch_solution& s, double x5, double x6, double k, double b,
+                        const time_intervals& iv) {
+  const double sg = iv.sign;
   s.k = k;
   s.b3 = b;
   s.x0 = {x5, x6};
@@ -778,7 +780,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
   direct.method = "shooting on (p5, p6(0)) through the closed-form arcs";
   if (direct.converged) return direct;
   int total = direct.iterations;
-  const auto iv = time_optimal_intervals(x0(0), x0(1), k);
+  const auto iv = time_optimal_intervals(x0(0), x0(1), k, x0(1));
   const double sg = iv ? iv->sign : 1.0;
   if (const auto m = mode_i2_general(sg * x0(0), sg * x0(1), T, k)) {
     auto r = shoot_energy(x0, T, k, 1, Eigen::Vector2d(sg * m->p5, sg * m->p6_0));
@@ -819,15 +821,19 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
   return direct;
 }
 
-wheels_pitch_solution infeasible_energy(double T, double t_min, double k, double x5, double x6) {
+wheels_pitch_solution infeasible_energy(double T, double t_min, double k, double x5, double x6,
+                                        std::optional<double> b3 = std::nullopt) {
   wheels_pitch_solution s;
   s.k = k;
-  s.b3 = x6;
+  s.b3 = b3.value_or(x6);
   s.x0 = {x5, x6};
   s.min_settling_time = t_min;
   s.settling_time = T;
   s.summary.status = solve::status::infeasible;
-  if (std::isinf(t_min))
+  if (std::isinf(t_min) && b3)
+    s.summary.reason = "the origin is unreachable with the body rate b3 = " + format_number(*b3) +
+                       ": the back-EMF limits it to |b3| < 1/k = " + format_number(1.0 / k);
+  else if (std::isinf(t_min))
     s.summary.reason = "the origin is unreachable from x6 = " + format_number(x6) +
                        ": the back-EMF limits the rate change to |x6| < 1/k = " + format_number(1.0 / k);
   else
@@ -880,10 +886,11 @@ Eigen::Vector2d wheels_pitch_solution::state(double tau) const {
 
 // ---- time-optimal -----------------------------------------------------------------------------
 
-double wheels_pitch_min_settling_time(double x5, double x6, double k) {
+double wheels_pitch_min_settling_time(double x5, double x6, double k, std::optional<double> b3) {
   check_common(x5, x6, k);
+  if (b3) require_finite("attitude", "b3", *b3);
   if (x5 == 0.0 && x6 == 0.0) return 0.0;
-  const auto iv = time_optimal_intervals(x5, x6, k);
+  const auto iv = time_optimal_intervals(x5, x6, k, b3.value_or(x6));
   return iv ? iv->tau1 + iv->tau2 : inf;
 }
 
@@ -898,14 +905,19 @@ Eigen::Vector2d seed_time_optimal_initial_state(double tau1, double tau2, double
   return {x5, x6};
 }
 
-wheels_pitch_solution wheels_pitch_time_optimal(double x5, double x6, double k, wheels_model model) {
+wheels_pitch_solution wheels_pitch_time_optimal(double x5, double x6, double k, wheels_model model,
+                                                std::optional<double> b3) {
   const auto start = std::chrono::steady_clock::now();
   check_common(x5, x6, k);
+  if (b3) require_finite("attitude", "b3", *b3);
+  if (model == wheels_model::seed && b3 && *b3 != x6)
+    throw_input_error("attitude", "b3", "equal to x6 for the seed model (section 2.3a starts the wheel at rest)", *b3);
   if (x5 == 0.0 && x6 == 0.0) return rest_solution(k);
   wheels_pitch_solution s;
-  const auto closed = time_optimal_intervals(x5, x6, k);
+  const double b = b3.value_or(x6);
+  const auto closed = time_optimal_intervals(x5, x6, k, b);
   if (!closed) {
-    s = infeasible_energy(0.0, inf, k, x5, x6);
+    s = infeasible_energy(0.0, inf, k, x5, x6, b3);
     s.summary.wall_time = seconds_since(start);
     return s;
   }
@@ -918,7 +930,6 @@ wheels_pitch_solution wheels_pitch_time_optimal(double x5, double x6, double k, 
   } else {
     // Newton on the two durations (solve/arcs.hpp) with the exact flow, from the closed form.
     const wheels_pitch_arcs arcs{k};
-    const double b = x6;
     std::vector<solve::dmat<1>> v(2);
     v[0](0) = -iv.sign + k * b;
     v[1](0) = iv.sign + k * b;
@@ -931,7 +942,7 @@ wheels_pitch_solution wheels_pitch_time_optimal(double x5, double x6, double k, 
     s.summary.reason = r.converged ? "exact: switching-time Newton (arcs.hpp) from the closed form"
                                    : "switching-time Newton did not converge; closed form kept";
   }
-  fill_time_solution(s, x5, x6, k, iv);
+  fill_time_solution(s, x5, x6, k, b, iv);
   s.min_settling_time = closed->tau1 + closed->tau2;
   s.summary.status = s.terminal_miss <= 1e-10 * (1.0 + std::hypot(x5, x6)) ? solve::status::optimal
                                                                           : solve::status::not_converged;

@@ -219,11 +219,17 @@ Eigen::Vector2d wheels_initial_rates(const Eigen::Vector4d& x0, double c) {
 
 // ---- time-optimal ----
 
-roll_yaw_solution wheels_time_optimal(const Eigen::Vector4d& x0, double k, double c, roll_yaw_model model) {
+roll_yaw_solution wheels_time_optimal(const Eigen::Vector4d& x0, double k, double c, roll_yaw_model model,
+                                      std::optional<Eigen::Vector2d> rates) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   require_parameters(k, c);
-  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
+  if (rates) {
+    for (int i = 0; i < 2; ++i) require_finite("attitude", "b[" + std::to_string(i) + "]", (*rates)(i));
+    if (model == roll_yaw_model::seed && (*rates - wheels_initial_rates(x0, c)).norm() > 0.0)
+      throw input_error("b", "attitude: the seed's Appendix II.1 starts the wheels at rest: b must be eq. (2.7)'s");
+  }
+  const Eigen::Vector2d b = rates.value_or(wheels_initial_rates(x0, c));
   const roll_yaw_wheels dyn{k, c, b};
   roll_yaw_solution s;
   auto finish = [&]() -> roll_yaw_solution& {
@@ -287,7 +293,7 @@ roll_yaw_solution wheels_time_optimal(const Eigen::Vector4d& x0, double k, doubl
   if (!ok) ok = search_modes(dyn, x0, T_guess, {}, s);
   iterations += s.summary.iterations;
   if (!ok) {
-    const auto engine = wheels_time_optimal_shooting(x0, k, c);
+    const auto engine = wheels_time_optimal_shooting(x0, k, c, b);
     iterations += engine.summary.iterations;
     if (engine.summary.status == solve::status::optimal) ok = exact_from_guess(dyn, x0, engine.arcs, s);
     if (!ok) {
@@ -319,10 +325,11 @@ roll_yaw_solution wheels_time_optimal(const Eigen::Vector4d& x0, double k, doubl
   return finish();
 }
 
-roll_yaw_solution wheels_time_optimal_shooting(const Eigen::Vector4d& x0, double k, double c) {
+roll_yaw_solution wheels_time_optimal_shooting(const Eigen::Vector4d& x0, double k, double c,
+                                               std::optional<Eigen::Vector2d> rates) {
   for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   require_parameters(k, c);
-  return detail::engine_time_optimal(roll_yaw_wheels{k, c, wheels_initial_rates(x0, c)}, x0);
+  return detail::engine_time_optimal(roll_yaw_wheels{k, c, rates.value_or(wheels_initial_rates(x0, c))}, x0);
 }
 
 Eigen::Vector4d wheels_mode_initial_state(const std::string& mode, const std::array<double, 4>& tau, double k,

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -32,6 +33,8 @@ att::wheeled_body spherical(double k, double c) {
 
 // The body-rate deviation of eq. (1.4) linearised: (x2 - c x3, x4 + c x1, x6).
 Eigen::Vector3d linear_rate(const vec6& x, double c) { return {x(1) - c * x(2), x(3) + c * x(0), x(5)}; }
+
+double max_abs_of(const vec6& x) { return x.lpNorm<Eigen::Infinity>(); }
 
 vec6 fig_2_4() {
   vec6 x;
@@ -225,6 +228,113 @@ TEST(WheelsOpenLoop, RejectsBadInput) {
   po.model = att::plant_model::seed_linear;
   EXPECT_THROW(att::apply_open_loop(spherical(1.0, 0.1), fig_2_4(), att::piecewise_constant({}), po),
                primer::input_error);
+}
+
+// Bellman's principle as an independent check of the solvers with spinning wheels: along the
+// linearised plant's response to the time-optimal control of a state with the wheels at rest,
+// every later state (x, y), with its body rates b = L x + y / k, has the remaining time as its
+// minimum time and the remaining switches as its switches. A different problem instance for
+// wheels_time_optimal / wheels_pitch_time_optimal with b != eq. (2.7)'s.
+TEST(WheelsClosedLoop, SpinningWheelsKeepTheRemainderOptimal) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> ux(-0.15, 0.15), uf(0.1, 0.8), uk(0.5, 2.0);
+  att::plant_options po;
+  po.model = att::plant_model::linearised;
+  po.integration.rtol = po.integration.atol = 1e-13;
+  int checked = 0;
+  for (int trial = 0; trial < primer::test::trials(12, 4); ++trial) {
+    const auto plant = spherical(uk(rng), 0.1);
+    vec6 x0;
+    x0 << ux(rng), 0.3 * ux(rng), ux(rng), 0.3 * ux(rng), ux(rng), 0.3 * ux(rng);
+    vec9 z0 = vec9::Zero();
+    z0.head<6>() = x0;
+    const auto first = att::wheels_linear_time_optimal(plant, z0, 0.0);
+    ASSERT_EQ(first.summary.status, primer::solve::status::optimal) << first.summary.reason;
+    const double t1 = uf(rng) * first.settling_time;
+    const auto head = att::apply_open_loop(plant, z0, att::piecewise_constant(first.arcs), po, 0.0);
+    ASSERT_EQ(head.status, primer::ode::status::completed);
+    EXPECT_LT(head.miss, 1e-9);
+    // The state at t1: the program cut at t1.
+    std::vector<att::jet_arc> cut;
+    double left = t1;
+    for (const auto& a : first.arcs) {
+      if (!(left > 0.0)) break;
+      cut.push_back({std::min(a.duration, left), a.u});
+      left -= a.duration;
+    }
+    const auto mid = att::apply_open_loop(plant, z0, att::piecewise_constant(cut), po, 0.0);
+    ASSERT_GT(mid.z_final.tail<3>().norm(), 1e-3) << "the wheels spin at t1";
+    const auto rest = att::wheels_linear_time_optimal(plant, mid.z_final, t1);
+    ASSERT_EQ(rest.summary.status, primer::solve::status::optimal) << rest.summary.reason;
+    EXPECT_TRUE(near(rest.settling_time, first.settling_time - t1, 1e-8)) << trial;
+    // The same control from t1: compare the programs at sample instants.
+    auto u_at = [](const std::vector<att::jet_arc>& arcs, double t) {
+      for (const auto& a : arcs) {
+        if (t < a.duration) return Eigen::Vector3d(a.u);
+        t -= a.duration;
+      }
+      return Eigen::Vector3d(arcs.back().u);
+    };
+    for (double f : {0.13, 0.41, 0.77}) {
+      const double t = f * rest.settling_time;
+      // Away from the switches (within 1e-6 of one the two may differ).
+      EXPECT_LT((u_at(rest.arcs, t) - u_at(first.arcs, t1 + t)).norm(), 1e-12) << trial << " " << f;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+// The closed loop on the nonlinear wheel plant from the seed's Fig. 2.4 state brings it within
+// 1e-6 of the origin; its time is the open-loop time plus at most the time to remove the
+// open-loop miss (a wheel axis, |u| <= 1 against a back-EMF, settles an error a at rest in about
+// 2 sqrt(a) for small k a) and one sample period.
+TEST(WheelsClosedLoop, ReachesTheToleranceFromFigure24) {
+  const auto plant = spherical(1.0, 0.1);
+  att::closed_loop_options opt;
+  opt.sample_period = 0.05;
+  const auto res = att::closed_loop_wheels_time_optimal(plant, fig_2_4(), opt);
+  ASSERT_EQ(res.summary.status, primer::solve::status::optimal) << res.summary.reason;
+  EXPECT_LE(res.angle_error, 1e-6);
+  EXPECT_LE(res.rate_error, 1e-6);
+  // Independent: the applied voltages integrated again on the plant from x0 end at x_final.
+  const auto again = att::apply_open_loop(plant, fig_2_4(), att::piecewise_constant(res.applied));
+  ASSERT_EQ(again.status, primer::ode::status::completed);
+  EXPECT_LT((again.z_final.head<6>() - res.x_final).norm(), 1e-8);
+  EXPECT_TRUE(near(again.energy, res.energy, 1e-8));
+  EXPECT_LE(max_abs_of(again.z_final.head<6>()), 2e-6);
+  const auto open = att::wheels_open_loop(plant, fig_2_4(), att::wheels_criterion::time);
+  EXPECT_TRUE(near(res.open_loop_settling_time, open.settling_time, 1e-12));
+  EXPECT_TRUE(near(res.open_loop_miss, open.response.miss, 1e-9));
+  EXPECT_GT(res.time, 0.9 * res.open_loop_settling_time);
+  EXPECT_LT(res.time, res.open_loop_settling_time + 2.0 * std::sqrt(res.open_loop_miss) + opt.sample_period);
+  EXPECT_GE(res.exact_finishes, 1);
+  for (const auto& a : res.applied)
+    for (int i = 0; i < 3; ++i) EXPECT_LE(std::abs(a.u(i)), 1.0) << a.u.transpose();
+  std::printf("wheels closed loop (Fig. 2.4): time %.6f (open loop %.6f, miss %.3e), energy %.6f (open loop %.6f), "
+              "%d solves, %d finishes, error %.2e / %.2e\n",
+              res.time, res.open_loop_settling_time, res.open_loop_miss, res.energy, res.open_loop_energy, res.solves,
+              res.exact_finishes, res.angle_error, res.rate_error);
+}
+
+TEST(WheelsClosedLoop, NamesTheFieldOfBadInput) {
+  att::closed_loop_options opt;
+  opt.sample_period = 0.0;
+  EXPECT_THROW(att::closed_loop_wheels_time_optimal(spherical(1.0, 0.1), fig_2_4(), opt), primer::input_error);
+  vec6 bad = fig_2_4();
+  bad(2) = std::nan("");
+  try {
+    att::closed_loop_wheels_time_optimal(spherical(1.0, 0.1), bad);
+    FAIL() << "NaN accepted";
+  } catch (const primer::input_error& e) {
+    EXPECT_NE(std::string(e.what()).find("x0[2]"), std::string::npos) << e.what();
+  }
+  // A pitch rate beyond the back-EMF limit |k b3| < 1 is infeasible, with the reason.
+  vec6 fast = fig_2_4();
+  fast(5) = 1.5;
+  const auto r = att::closed_loop_wheels_time_optimal(spherical(1.0, 0.1), fast);
+  EXPECT_EQ(r.summary.status, primer::solve::status::not_converged);
+  EXPECT_NE(r.summary.reason.find("unreachable"), std::string::npos) << r.summary.reason;
 }
 
 }  // namespace

@@ -207,10 +207,21 @@ TEST(Cli, WheelsOnTheNonlinearPlant) {
   };
   // Minimum energy needs roll/yaw at rest in inertial space (eq. 2.18); Fig. 2.4's x0 is not.
   EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set criterion=energy --set T=2"), "x0");
-  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set loop=closed"), "loop");
+  // The wheels' closed loop is time-optimal only.
+  EXPECT_EQ(field(example("wheels_all_closed_loop.yaml") + " --set criterion=energy --set T=2"), "loop");
   EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set eccentricity=0.1"), "eccentricity");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gyroscopic_coupling=true"), "gyroscopic_coupling");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set loop_model=spherical"), "loop_model");
+  // Closed loop: within 1e-6 of the origin, later than the open loop by less than its miss costs.
+  const auto cl = run("solve " + example("wheels_all_closed_loop.yaml") + " --json");
+  ASSERT_EQ(cl.code, 0) << cl.out;
+  const auto c = nlohmann::json::parse(cl.out);
+  EXPECT_EQ(c["status"], "optimal");
+  EXPECT_LE(c["final_angle_error"].get<double>(), 1e-6);
+  EXPECT_LE(c["final_rate_error"].get<double>(), 1e-6);
+  EXPECT_GT(c["settling_time"].get<double>(), c["open_loop"]["settling_time"].get<double>());
+  EXPECT_LT(c["settling_time"].get<double>(), c["open_loop"]["settling_time"].get<double>() + 0.5);
+  EXPECT_GT(c["energy"].get<double>(), 0.0);
 }
 
 // The fuel closed loop: cost is the fuel, settling near T.

@@ -259,6 +259,7 @@ struct closed_loop_result {
   solve::summary summary;
   double time = 0.0;               // tau at which the tolerances were met
   double fuel = 0.0;               // int (|u1| + |u2| + |u3|) dtau
+  double energy = 0.0;             // wheels: the motors' input energy int u . (u + y) dtau; jets: 0
   int solves = 0;                  // linear time-optimal solves
   int exact_finishes = 0;          // solves whose whole remaining control was applied (< h)
   int time_optimal_fallbacks = 0;  // fuel loop: axis solves that fell back to time-optimal (T - tau too short)
@@ -271,6 +272,7 @@ struct closed_loop_result {
   double open_loop_settling_time = 0.0;
   double open_loop_fuel = 0.0;
   double open_loop_miss = 0.0;     // |x(T)| of the plant under the open-loop control
+  double open_loop_energy = 0.0;   // wheels: the open-loop control's motor energy on the plant
 };
 
 // Every sample period h, solves the LINEAR time-optimal problem (options.model: the body's

@@ -127,6 +127,9 @@ struct wheeled_response {
 // restarting at every break.
 wheeled_response apply_open_loop(const wheeled_body& plant, const vec6& x0, const wheel_voltage_program& program,
                                  const plant_options& options = {});
+// The same from any plant state z0 = (x, y) at tau0 (the program's breaks counted from tau0).
+wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, const wheel_voltage_program& program,
+                                 const plant_options& options, double tau0);
 
 enum class wheels_criterion { time, energy };
 
@@ -151,5 +154,19 @@ struct wheels_open_loop_result {
 // wheels_pitch_energy_optimal over T.
 wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& x0, wheels_criterion criterion,
                                          double T = 0.0, const plant_options& options = {});
+
+// The linear time-optimal wheel control from any plant state z = (x, y) at tau (orbit rate c(tau)
+// frozen): roll/yaw by wheels_time_optimal and pitch by wheels_pitch_time_optimal with the body
+// rates b = L x + y / k that the wheel speeds fix (the linear plant's invariant; eqs. 2.7-2.8 when
+// y = 0), an axis that settles first holding u = -k b. settling_time: the longer axis.
+linear_time_optimal wheels_linear_time_optimal(const wheeled_body& plant, const vec9& z, double tau);
+
+// Receding-horizon time-optimal wheel control of the plant from x0 (wheels at rest): every sample
+// period the linear problem above from the current (x, y), its first h applied, with the exact
+// finishes of closed_loop_time_optimal (nonlinear.hpp; the same loop). fuel: int sum |u_i|;
+// energy: the motors' input energy (eq. 2.20 normalised); open_loop_*: the first solve's control
+// on the plant.
+closed_loop_result closed_loop_wheels_time_optimal(const wheeled_body& plant, const vec6& x0,
+                                                   const closed_loop_options& options = {});
 
 }  // namespace primer::attitude

@@ -22,6 +22,7 @@
 //     Unsaturated arcs are cubic in x5 (x6'' = -p5 / 2), saturated arcs exponential; the
 //     non-saturating solution is eqs. (2.27)-(2.31), the partly saturating ones Modes I.1 / I.2 /
 //     II.1 / II.2 of Tables 2.1 and 2.2, eqs. (2.33)-(2.36), up to (x5^0)max of eq. (2.32).
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,15 +112,20 @@ struct wheels_pitch_solution {
 
 // ---- time-optimal (section 2.3a) -------------------------------------------------------------
 
+// b3: the body rate of eq. (2.8), x6 by default (the wheel at rest at the start, as the seed
+// assumes); a state met later in a manoeuvre has its own (closed loops: b3 = x6 + y3 / k from the
+// wheel speed, wheels_nonlinear.hpp). Reachable only if |k b3| < 1.
+
 // Minimum settling time from (x5, x6): eq. (2.17) for x6 = 0, its general form otherwise;
-// +infinity when |k x6| >= 1 (origin unreachable). Throws input_error for k <= 0 or non-finite x.
-double wheels_pitch_min_settling_time(double x5, double x6, double k);
+// +infinity when |k b3| >= 1 (origin unreachable). Throws input_error for k <= 0 or non-finite x.
+double wheels_pitch_min_settling_time(double x5, double x6, double k, std::optional<double> b3 = std::nullopt);
 
 // Time-optimal control. exact: Newton on the two arc durations (solve/arcs.hpp) from the closed
 // form, certified by p6 of eq. (2.14). seed: eqs. (2.16)-(2.17) (x6 = 0) or the general-x6
-// relation (the printed eq. 2.15 does not hold for x6 != 0).
+// relation (the printed eq. 2.15 does not hold for x6 != 0); b3 must then be x6.
 wheels_pitch_solution wheels_pitch_time_optimal(double x5, double x6, double k,
-                                                wheels_model model = wheels_model::exact);
+                                                wheels_model model = wheels_model::exact,
+                                                std::optional<double> b3 = std::nullopt);
 
 // Eq. (2.15) as printed: (x5^0, x6^0) of Mode I from tau1, tau2 (signs reversed for Mode II).
 Eigen::Vector2d seed_time_optimal_initial_state(double tau1, double tau2, double k);

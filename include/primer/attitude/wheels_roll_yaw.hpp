@@ -31,6 +31,7 @@
 // Reachable in some T only if |k b_i| < 1 (|y_i| < 1/k under |u_i| <= 1).
 // Seed model (k = 1, b = 0): eqs. (2.37)-(2.42), nonsaturating only, first order in c.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,11 +85,16 @@ Eigen::Vector2d wheels_initial_rates(const Eigen::Vector4d& x0, double c);
 // certified by the maximum principle (solve::certify_arcs); the twelve modes of Table 1.2 and then
 // the generic engine are the fallbacks. model seed: eqs. (II.1)-(II.7) (first order in c) solved
 // for tau1..tau4 in the exact solution's mode; terminal_miss is then the exact-model miss.
+// rates: the body rates b of eq. (2.4); by default eq. (2.7)'s (the wheels at rest at the start,
+// as the seed assumes; the seed model requires it). A state met later in a manoeuvre, with the
+// wheels spinning (wheel speeds y), has b = (x2 - c x3 - y1, x4 + c x1 - y2).
 roll_yaw_solution wheels_time_optimal(const Eigen::Vector4d& x0, double k, double c,
-                                      roll_yaw_model model = roll_yaw_model::exact);
+                                      roll_yaw_model model = roll_yaw_model::exact,
+                                      std::optional<Eigen::Vector2d> rates = std::nullopt);
 
 // The same problem by the generic PMP engine alone: the independent check of the exact path.
-roll_yaw_solution wheels_time_optimal_shooting(const Eigen::Vector4d& x0, double k, double c);
+roll_yaw_solution wheels_time_optimal_shooting(const Eigen::Vector4d& x0, double k, double c,
+                                               std::optional<Eigen::Vector2d> rates = std::nullopt);
 
 // The exact x0 that the arcs of a Table 1.2 mode with intervals tau1..tau4 bring to the origin
 // (b depends on x0 through eq. 2.7, so this solves a 4 x 4 linear system).
