@@ -3,6 +3,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <complex>
@@ -34,24 +35,45 @@ using detail::solve_seed_intervals;
 
 using cplx = std::complex<double>;
 
-// phi1(s) = (e^s - 1) / s and phi2(s) = (e^s - 1 - s) / s^2, by their series for small |s|.
-void phi12(cplx s, cplx& p1, cplx& p2) {
-  if (std::abs(s) < 0.25) {
-    // phi_k(s) = sum_j s^j / (j + k)!; 14 terms reach double precision for |s| < 0.25.
-    cplx term1 = 1.0, term2 = 0.5;
-    p1 = 0.0;
-    p2 = 0.0;
-    for (int j = 0; j < 14; ++j) {
-      p1 += term1;
-      p2 += term2;
-      term1 *= s / double(j + 2);
-      term2 *= s / double(j + 3);
-    }
-    return;
+// e^s, phi1(s) = (e^s - 1) / s and phi2(s) = (e^s - 1 - s) / s^2 on the imaginary axis s = i theta
+// (every use here: the flow of eq. 1.9 is a rotation at the rate c), in real arithmetic from one
+// sincos:
+//     phi1 = sin(theta) / theta + i (1 - cos theta) / theta,
+//     phi2 = (1 - cos theta) / theta^2 + i (theta - sin theta) / theta^2,
+// that is phi1 = A1 + i theta A2, phi2 = A2 + i theta A3 with A_m = sum_k (-theta^2)^k / (2k + m)!,
+// summed by Horner below |theta| = 1 (10 terms reach double precision), where the closed forms
+// cancel. Measured (callgrind, 1024 roll/yaw time-optimal solves): the earlier complex series took
+// 61 % of the instructions, std::complex's operator* going through __muldc3.
+struct phi_values {
+  cplx e, p1, p2;
+};
+phi_values phi12(double theta) {
+  phi_values v;
+  const double sn = std::sin(theta), cs = std::cos(theta);
+  v.e = cplx(cs, sn);
+  if (std::abs(theta) < 1.0) {
+    constexpr int terms = 10;
+    static constexpr auto inverse_factorial = [] {
+      std::array<double, 2 * terms + 4> f{};
+      f[0] = 1.0;
+      for (int j = 1; j < 2 * terms + 4; ++j) f[j] = f[j - 1] / j;
+      return f;
+    }();
+    const double q = -theta * theta;
+    auto series = [&](int m) {
+      double acc = inverse_factorial[2 * (terms - 1) + m];
+      for (int k = terms - 2; k >= 0; --k) acc = acc * q + inverse_factorial[2 * k + m];
+      return acc;
+    };
+    const double a1 = series(1), a2 = series(2), a3 = series(3);
+    v.p1 = cplx(a1, theta * a2);
+    v.p2 = cplx(a2, theta * a3);
+    return v;
   }
-  const cplx e = std::exp(s);
-  p1 = (e - 1.0) / s;
-  p2 = (e - 1.0 - s) / (s * s);
+  const double half = std::sin(0.5 * theta), one_minus_cos = 2.0 * half * half;
+  v.p1 = cplx(sn / theta, one_minus_cos / theta);
+  v.p2 = cplx(one_minus_cos / (theta * theta), (theta - sn) / (theta * theta));
+  return v;
 }
 
 // Bang-bang double integrator x'' = a u from (x, v) to rest in exactly T with three arcs
@@ -342,16 +364,8 @@ struct burn_plan {
   // theta = (a_i1, e_i, a_i2) per channel: burns [a_i1, a_i1 + e_i] and [a_i2, a_i2 + d_i - e_i].
 };
 
-cplx kappa(double c, double t) {
-  cplx p1, p2;
-  phi12(cplx(0.0, c * t), p1, p2);
-  return t * t * p2;
-}
-cplx kernel(double c, double t) {
-  cplx p1, p2;
-  phi12(cplx(0.0, c * t), p1, p2);
-  return t * p1;
-}
+cplx kappa(double c, double t) { return t * t * phi12(c * t).p2; }
+cplx kernel(double c, double t) { return t * phi12(c * t).p1; }
 
 // The residual z0 - int U k (complex) of the burns theta and its Jacobian (2 x 6, real rows).
 cplx burn_residual(double c, const cplx& z0, const burn_plan& plan, const Eigen::Matrix<double, 6, 1>& th,
@@ -489,11 +503,9 @@ Eigen::Vector4d roll_yaw_jets::rate(const Eigen::Vector4d& x, const Eigen::Vecto
 
 Eigen::Vector4d roll_yaw_jets::flow(double tau, const Eigen::Vector4d& x, const Eigen::Vector2d& u) const {
   const cplx w0(x(1), x(3)), z0(x(0), x(2)), U(u(0), u(1));
-  const cplx s(0.0, -c * tau);
-  cplx p1, p2;
-  phi12(s, p1, p2);
-  const cplx w = std::exp(s) * w0 + U * tau * p1;
-  const cplx z = z0 + w0 * tau * p1 + U * tau * tau * p2;
+  const phi_values f = phi12(-c * tau);
+  const cplx w = f.e * w0 + U * tau * f.p1;
+  const cplx z = z0 + w0 * tau * f.p1 + U * tau * tau * f.p2;
   return {z.real(), w.real(), z.imag(), w.imag()};
 }
 
