@@ -1,0 +1,78 @@
+#pragma once
+// The maximum-radius orbit transfer (Bryson & Ho, Applied Optimal Control, 1975, section 2.7) as a
+// case of the polar formulation of seed 002 (thrust/polar.hpp): fixed duration t_f, departure
+// from the circular orbit r0 (theta = 0, u_r = 0, u_theta = 1 / sqrt(r0), mu = 1), arrival on a
+// circular orbit of radius r(t_f) as large as possible:
+//     psi = (u_r(t_f), u_theta(t_f) - 1 / sqrt(r(t_f))) = 0,   maximise r(t_f).
+// Bryson and Ho's data: thrust 0.1405 and mass rate 0.0749 (so a = 0.1405, c = a / 0.0749),
+// t_f = 3.32; published r(t_f) = 1.525278 (their own figure, 1.5253 in the text).
+//
+// Transversality (derived in docs/SEEDS.md, "Fraeijs de Veubeke 1965 (limited thrust)"): with the
+// seed's Mayer form J = -r(b) + nu_1 psi_1 + nu_2 psi_2 and lambda(b) = -dJ/dq(b), eq. (1.7),
+//     lambda_theta = 0 (eqs. 3.18-3.19), lambda_mu(b) = 0 (the final mass is free: eq. 3.25's
+//     analogue for a cost without mu(b)), lambda_r(b) = 1 + lambda_u_theta(b) / (2 r(b)^{3/2}),
+// and H is an unknown constant (fixed duration, eq. 3.28). The engine works in Lagrange form:
+// r(t_f) = r0 + int u_r dt, so the running cost is L0 = -u_r and the engine's costate is
+// p = lambda - e_r (a constant shift: H_L = p . f + u_r = lambda . f), with p(t_f) = psi_x^T nu.
+// The thrust is not forced on: with lambda_mu(b) = 0, lambda_mu' = -a (lambda + 2 mu lambda_mu / c)
+// makes lambda_mu > 0 before t_f, so Hbar_1 > 0 and the maximum principle itself keeps full thrust
+// (eq. 3.6); the solution's maximum-condition check confirms it.
+//
+// Automatic start (no user guess): the engine's homotopy (solve/optimal_control.hpp): the linear
+// minimum-energy guess, the energy-optimal problem on the nonlinear dynamics, the thrust bound
+// scaled down to a, then the cost homotopy to the bang-bang throttle.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "primer/solve/shooting.hpp"
+#include "primer/solve/summary.hpp"
+#include "primer/thrust/polar.hpp"
+
+namespace primer::thrust {
+
+struct max_radius_problem {
+  rocket engine;          // a, c of seed section 2 (defaults: Bryson and Ho's)
+  double tf = 3.32;       // duration, > 0
+  double r0 = 1.0;        // radius of the departure circle, > 0
+  // Throws primer::input_error naming the field, the allowed range and the value.
+  void validate() const;
+};
+
+// The polar model with the running cost -u_r (maximise r(t_f) in Lagrange form).
+struct max_radius_model : polar_model {
+  double weight = 1.0;  // scale of the cost (w > 0): the extremals do not depend on it
+  template <class S>
+  S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
+    return -weight * x(polar::u_r);
+  }
+};
+
+// psi = (u_r, u_theta - r^{-1/2}) at t_f: arrival on a circular orbit of free radius.
+struct circular_arrival {
+  static constexpr int count = 2;
+  static constexpr int parameters = 0;
+  template <class S>
+  Eigen::Matrix<S, 2, 1> operator()(const S&, const Eigen::Matrix<S, 5, 1>& x,
+                                    const Eigen::Matrix<S, 0, 1>&) const {
+    using std::sqrt;
+    return {x(polar::u_r), x(polar::u_theta) - 1.0 / sqrt(x(polar::r))};
+  }
+};
+
+struct max_radius_solution {
+  solve::summary summary;
+  double final_radius = 0.0;       // r(t_f)
+  double final_mass = 0.0;         // M(t_f) / M* = 1 / mu(t_f)
+  double hamiltonian = 0.0;        // the constant H (engine form; equals the seed's H, see above)
+  double min_switching = 0.0;      // min over the samples of Hbar_1 (> 0: full thrust throughout)
+  Eigen::Matrix<double, 5, 1> costate0;  // engine costate p(0) (seed's lambda(0) = p(0) + e_r)
+  solve::extremal<10> extremal;    // the trajectory with its dense output
+  std::vector<std::string> stages;
+};
+
+// Solves the problem by the indirect engine. Numerical failure is a status with a reason.
+max_radius_solution solve_max_radius(const max_radius_problem& problem);
+
+}  // namespace primer::thrust

@@ -1,0 +1,133 @@
+#include "primer/thrust/max_radius.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <chrono>
+#include <limits>
+#include <string>
+
+#include "primer/error.hpp"
+#include "primer/ode/integrator.hpp"
+#include "primer/solve/continuation.hpp"
+#include "primer/solve/optimal_control.hpp"
+
+namespace primer::thrust {
+
+void max_radius_problem::validate() const {
+  engine.validate();
+  require_finite("limited_thrust", "tf", tf);
+  if (!(tf > 0.0)) throw_input_error("limited_thrust", "tf", "> 0", tf);
+  require_finite("limited_thrust", "r0", r0);
+  if (!(r0 > 0.0)) throw_input_error("limited_thrust", "r0", "> 0", r0);
+}
+
+// Automatic start by a cost homotopy on the throttle law, l2 = eps: the magnitude is
+// sat(sigma / eps, 0, a) (pmp/control_law.hpp). For large eps the thrust is small, the arc stays
+// near the departure circle and the shooting equations are nearly linear; the first costate guess
+// is the adjoint of the running cost alone (nu = 0, p(t_f) = 0, integrated backwards along the
+// uncontrolled circle); eps = 10 converges from it in a few iterations. eps then falls geometrically to eps_min, and the bang-bang law (eps = 0)
+// is shot from there. The extremals of every member are those of max r(t_f) - (eps/2) int |u|^2.
+max_radius_solution solve_max_radius(const max_radius_problem& problem) {
+  problem.validate();
+  const auto start = std::chrono::steady_clock::now();
+  constexpr int n = 5;
+  using system = pmp::extremal_system<max_radius_model, pmp::ball_set<2>>;
+  using shooter = solve::shooting<system, circular_arrival>;
+  max_radius_model model;
+  model.c = problem.engine.c;
+  ode::hybrid_options prop;
+  prop.ode.rtol = prop.ode.atol = 1e-13;
+  prop.max_switches = 50;
+  prop.max_step_fraction = 1.0 / 32;
+  solve::boundary_data<n> bc;
+  bc.tf = problem.tf;
+  bc.x0 << problem.r0, 0.0, 0.0, 1.0 / std::sqrt(problem.r0), 1.0;
+  auto make = [&](double eps) {
+    const system sys(model, {pmp::scalar_law(0.0, problem.engine.a, 0.0, eps, "thrust")}, 0.0);
+    return shooter(sys, circular_arrival{}, bc, prop);
+  };
+  // Homotopy steps to 1e-10, the final bang-bang shooting to 1e-12 (the issue asks 1e-10).
+  solve::nonlinear_options nl;
+  nl.tolerance = 1e-10;
+  solve::nonlinear_options nl_final;
+  nl_final.tolerance = 1e-12;
+  max_radius_solution out;
+  solve::summary& sum = out.summary;
+  auto finish = [&](solve::status st, std::string reason) {
+    sum.status = st;
+    sum.reason = std::move(reason);
+    sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  };
+  constexpr double eps0 = 10.0, eps_min = 1e-6;
+  Eigen::Matrix<double, n, 1> p0;
+  {
+    // The adjoint of the running cost along the uncontrolled circle, from p(t_f) = 0.
+    const shooter sh = make(eps0);
+    Eigen::Matrix<double, 2 * n, 1> zf = Eigen::Matrix<double, 2 * n, 1>::Zero();
+    zf.head<n>() = bc.x0;
+    zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);
+    ode::options o = prop.ode;
+    auto rhs = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z, Eigen::Matrix<double, 2 * n, 1>& dz) {
+      dz = sh.system().rhs(0, t, z);  // piece 0: engine off
+    };
+    const auto back = ode::integrate<2 * n>(rhs, problem.tf, zf, 0.0, o);
+    p0 = back.x.tail<n>();
+  }
+  const shooter first = make(eps0);
+  const auto r0 = first.solve(first.complete_guess(p0, {}, problem.tf), nl);
+  sum.iterations += r0.iterations;
+  sum.evaluations += r0.evaluations;
+  if (r0.status != solve::nonlinear_status::converged)
+    return finish(solve::status::not_converged,
+                  std::string("small-thrust start (eps = 10): ") + solve::to_string(r0.status));
+  out.stages.push_back("small-thrust start eps = 10: " + std::to_string(r0.iterations) + " iterations");
+  auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
+  auto at = [&](double lambda, const Eigen::VectorXd& guess) {
+    auto r = make(eps_of(lambda)).solve(guess, nl);
+    sum.iterations += r.iterations;
+    sum.evaluations += r.evaluations;
+    return r;
+  };
+  const auto c = solve::continue_path(at, 0.0, 1.0, r0.y);
+  sum.continuation_steps = c.steps;
+  if (!c.success)
+    return finish(solve::status::not_converged, "throttle homotopy stopped at eps = " + format_number(eps_of(c.lambda)));
+  out.stages.push_back("throttle homotopy eps 10 -> 1e-6: " + std::to_string(c.steps) + " steps");
+  const shooter fin = make(0.0);
+  auto rf = fin.solve(c.y, nl_final);
+  sum.iterations += rf.iterations;
+  sum.evaluations += rf.evaluations;
+  // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
+  if (rf.status != solve::nonlinear_status::converged && !(rf.residual_norm <= 1e-11))
+    return finish(solve::status::not_converged, std::string("bang-bang throttle from eps = 1e-6: ") +
+                                                    solve::to_string(rf.status));
+  out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations");
+  const Eigen::VectorXd y = rf.y;
+  Eigen::VectorXd F;
+  fin.residual(y, F, nullptr);
+  out.extremal = fin.evaluate(y);
+  sum.residual_norm = F.norm();
+  sum.hamiltonian_drift = out.extremal.hamiltonian_drift;
+  sum.max_condition_violation = out.extremal.max_condition_violation;
+  sum.switching_residual = out.extremal.switching_residual;
+  out.costate0 = y.head(n);
+  const auto& flow = out.extremal.flow;
+  out.final_radius = flow.x(polar::r);
+  out.final_mass = 1.0 / flow.x(polar::mu);
+  out.hamiltonian = out.extremal.hamiltonian;
+  double smin = std::numeric_limits<double>::infinity();
+  solve::sample_extremal(out.extremal, [&](int, double, const Eigen::Matrix<double, 10, 1>& z) {
+    const Eigen::Matrix<double, 5, 1> x = z.head<5>(), p = z.tail<5>();
+    smin = std::min(smin, polar_h1_max(x, p, problem.engine.c));
+  });
+  out.min_switching = smin;
+  if (!out.extremal.switches.empty() || !(smin > 0.0))
+    return finish(solve::status::not_converged,
+                  "the extremal found has a coast (Hbar_1 <= 0): not the always-on maximum-radius solution");
+  if (!(sum.residual_norm <= 1e-10))
+    return finish(solve::status::not_converged, "boundary residual " + format_number(sum.residual_norm) + " > 1e-10");
+  return finish(solve::status::optimal, "indirect shooting after the throttle homotopy from small thrust");
+}
+
+}  // namespace primer::thrust
