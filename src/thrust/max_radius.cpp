@@ -27,13 +27,29 @@ void max_radius_problem::validate() const {
 // is the adjoint of the running cost alone (nu = 0, p(t_f) = 0, integrated backwards along the
 // uncontrolled circle); eps = 10 converges from it in a few iterations. eps then falls geometrically to eps_min, and the bang-bang law (eps = 0)
 // is shot from there. The extremals of every member are those of max r(t_f) - (eps/2) int |u|^2.
-max_radius_solution solve_max_radius(const max_radius_problem& problem) {
-  problem.validate();
+namespace {
+
+// What differs between the formulations: the model, the terminal function, the departure state.
+struct polar_case {
+  using model = max_radius_model;
+  using terminal = circular_arrival;
+  static constexpr thrust::formulation kind = formulation::polar;
+  static vec5 departure(double r0) { return {r0, 0.0, 0.0, 1.0 / std::sqrt(r0), 1.0}; }
+};
+struct huv_case {
+  using model = max_radius_huv_model;
+  using terminal = circular_arrival_huv;
+  static constexpr thrust::formulation kind = formulation::huv;
+  static vec5 departure(double r0) { return {1.0 / r0, 0.0, 0.0, std::pow(r0, -1.5), 1.0}; }  // (4.1)
+};
+
+template <class Case>
+max_radius_solution solve_in(const max_radius_problem& problem) {
   const auto start = std::chrono::steady_clock::now();
   constexpr int n = 5;
-  using system = pmp::extremal_system<max_radius_model, pmp::ball_set<2>>;
-  using shooter = solve::shooting<system, circular_arrival>;
-  max_radius_model model;
+  using system = pmp::extremal_system<typename Case::model, pmp::ball_set<2>>;
+  using shooter = solve::shooting<system, typename Case::terminal>;
+  typename Case::model model;
   model.c = problem.engine.c;
   ode::hybrid_options prop;
   prop.ode.rtol = prop.ode.atol = 1e-13;
@@ -41,10 +57,10 @@ max_radius_solution solve_max_radius(const max_radius_problem& problem) {
   prop.max_step_fraction = 1.0 / 32;
   solve::boundary_data<n> bc;
   bc.tf = problem.tf;
-  bc.x0 << problem.r0, 0.0, 0.0, 1.0 / std::sqrt(problem.r0), 1.0;
+  bc.x0 = Case::departure(problem.r0);
   auto make = [&](double eps) {
     const system sys(model, {pmp::scalar_law(0.0, problem.engine.a, 0.0, eps, "thrust")}, 0.0);
-    return shooter(sys, circular_arrival{}, bc, prop);
+    return shooter(sys, typename Case::terminal{}, bc, prop);
   };
   // Homotopy steps to 1e-10, the final bang-bang shooting to 1e-12 (the issue asks 1e-10).
   solve::nonlinear_options nl;
@@ -52,6 +68,7 @@ max_radius_solution solve_max_radius(const max_radius_problem& problem) {
   solve::nonlinear_options nl_final;
   nl_final.tolerance = 1e-12;
   max_radius_solution out;
+  out.formulation = Case::kind;
   solve::summary& sum = out.summary;
   auto finish = [&](solve::status st, std::string reason) {
     sum.status = st;
@@ -65,14 +82,14 @@ max_radius_solution solve_max_radius(const max_radius_problem& problem) {
     // The adjoint of the running cost along the uncontrolled circle, from p(t_f) = 0.
     const shooter sh = make(eps0);
     Eigen::Matrix<double, 2 * n, 1> zf = Eigen::Matrix<double, 2 * n, 1>::Zero();
-    zf.head<n>() = bc.x0;
-    zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);
+    zf.template head<n>() = bc.x0;
+    zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);  // theta is index 1 in both
     ode::options o = prop.ode;
     auto rhs = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z, Eigen::Matrix<double, 2 * n, 1>& dz) {
       dz = sh.system().rhs(0, t, z);  // piece 0: engine off
     };
     const auto back = ode::integrate<2 * n>(rhs, problem.tf, zf, 0.0, o);
-    p0 = back.x.tail<n>();
+    p0 = back.x.template tail<n>();
   }
   const shooter first = make(eps0);
   const auto r0 = first.solve(first.complete_guess(p0, {}, problem.tf), nl);
@@ -112,14 +129,17 @@ max_radius_solution solve_max_radius(const max_radius_problem& problem) {
   sum.max_condition_violation = out.extremal.max_condition_violation;
   sum.switching_residual = out.extremal.switching_residual;
   out.costate0 = y.head(n);
-  const auto& flow = out.extremal.flow;
-  out.final_radius = flow.x(polar::r);
-  out.final_mass = 1.0 / flow.x(polar::mu);
+  const polar_point end = polar_at(out, problem.tf);
+  out.final_radius = end.x(polar::r);
+  out.final_mass = 1.0 / end.x(polar::mu);
   out.hamiltonian = out.extremal.hamiltonian;
   double smin = std::numeric_limits<double>::infinity();
+  // Hbar_1 is the same in both formulations (h Lambda = lambda, eq. 4.7) and has the sign of the
+  // engine's switching function mu Hbar_1; the engine costate and the Mayer one share it.
   solve::sample_extremal(out.extremal, [&](int, double, const Eigen::Matrix<double, 10, 1>& z) {
-    const Eigen::Matrix<double, 5, 1> x = z.head<5>(), p = z.tail<5>();
-    smin = std::min(smin, polar_h1_max(x, p, problem.engine.c));
+    const vec5 x = z.head<5>(), p = z.tail<5>();
+    smin = std::min(smin, Case::kind == formulation::polar ? polar_h1_max(x, p, problem.engine.c)
+                                                           : huv_h1_max(x, p, problem.engine.c));
   });
   out.min_switching = smin;
   if (!out.extremal.switches.empty() || !(smin > 0.0))
@@ -128,6 +148,25 @@ max_radius_solution solve_max_radius(const max_radius_problem& problem) {
   if (!(sum.residual_norm <= 1e-10))
     return finish(solve::status::not_converged, "boundary residual " + format_number(sum.residual_norm) + " > 1e-10");
   return finish(solve::status::optimal, "indirect shooting after the throttle homotopy from small thrust");
+}
+
+}  // namespace
+
+max_radius_solution solve_max_radius(const max_radius_problem& problem) {
+  problem.validate();
+  return problem.formulation == formulation::huv ? solve_in<huv_case>(problem) : solve_in<polar_case>(problem);
+}
+
+polar_point polar_at(const max_radius_solution& s, double t) {
+  const Eigen::Matrix<double, 10, 1> z = s.extremal.flow.state(t);
+  const vec5 x = z.head<5>();
+  vec5 lambda = z.tail<5>();
+  if (s.formulation == formulation::polar) {
+    lambda(polar::r) += 1.0;  // grad r = e_r
+    return {t, x, lambda, s.extremal.hamiltonian};
+  }
+  lambda(huv::h) -= 1.0 / (x(huv::h) * x(huv::h));  // grad r = (-1 / h^2, 0, 0, 0, 0)
+  return to_polar(huv_point{t, x, lambda, s.extremal.hamiltonian});
 }
 
 }  // namespace primer::thrust

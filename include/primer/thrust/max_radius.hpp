@@ -28,6 +28,8 @@
 
 #include "primer/solve/shooting.hpp"
 #include "primer/solve/summary.hpp"
+#include "primer/thrust/coast.hpp"
+#include "primer/thrust/huv.hpp"
 #include "primer/thrust/polar.hpp"
 
 namespace primer::thrust {
@@ -36,6 +38,9 @@ struct max_radius_problem {
   rocket engine;          // a, c of seed section 2 (defaults: Bryson and Ho's)
   double tf = 3.32;       // duration, > 0
   double r0 = 1.0;        // radius of the departure circle, > 0
+  // The formulation the engine shoots in: polar (r, theta, u_r, u_theta, mu) or section 4's
+  // (h, u, v); the two give the same extremal, mapped by the canonical transformation (huv.hpp).
+  thrust::formulation formulation = formulation::polar;
   // Throws primer::input_error naming the field, the allowed range and the value.
   void validate() const;
 };
@@ -46,6 +51,15 @@ struct max_radius_model : polar_model {
   template <class S>
   S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
     return -weight * x(polar::u_r);
+  }
+};
+
+// The (h, u, v) model with the running cost -u / h = dr/dt (r = 1 / h).
+struct max_radius_huv_model : huv_model {
+  double weight = 1.0;
+  template <class S>
+  S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
+    return -weight * x(huv::u) / x(huv::h);
   }
 };
 
@@ -61,18 +75,36 @@ struct circular_arrival {
   }
 };
 
+// The same in (h, u, v): u_r = u / h = 0 and u_theta = v / h = h^{1/2}, i.e. psi = (u, v - h^{3/2}).
+struct circular_arrival_huv {
+  static constexpr int count = 2;
+  static constexpr int parameters = 0;
+  template <class S>
+  Eigen::Matrix<S, 2, 1> operator()(const S&, const Eigen::Matrix<S, 5, 1>& x,
+                                    const Eigen::Matrix<S, 0, 1>&) const {
+    using std::sqrt;  // h sqrt(h): pow of nested AD scalars does not compile
+    return {x(huv::u), x(huv::v) - x(huv::h) * sqrt(x(huv::h))};
+  }
+};
+
 struct max_radius_solution {
   solve::summary summary;
   double final_radius = 0.0;       // r(t_f)
   double final_mass = 0.0;         // M(t_f) / M* = 1 / mu(t_f)
   double hamiltonian = 0.0;        // the constant H (engine form; equals the seed's H, see above)
   double min_switching = 0.0;      // min over the samples of Hbar_1 (> 0: full thrust throughout)
-  Eigen::Matrix<double, 5, 1> costate0;  // engine costate p(0) (seed's lambda(0) = p(0) + e_r)
-  solve::extremal<10> extremal;    // the trajectory with its dense output
+  thrust::formulation formulation = formulation::polar;  // of `extremal` and `costate0`
+  Eigen::Matrix<double, 5, 1> costate0;  // engine costate p(0) in that formulation
+  solve::extremal<10> extremal;    // the trajectory with its dense output, in that formulation
   std::vector<std::string> stages;
 };
 
 // Solves the problem by the indirect engine. Numerical failure is a status with a reason.
 max_radius_solution solve_max_radius(const max_radius_problem& problem);
+
+// The extremal at time t as a polar point with the seed's (Mayer) multipliers, whatever the
+// formulation solved: lambda = p + grad r(x) (p the engine's Lagrange costate; H_L = p . f + dr/dt
+// = (p + grad r) . f, and p + grad r obeys the Mayer adjoint equations), then (4.3) for (h, u, v).
+polar_point polar_at(const max_radius_solution& s, double t);
 
 }  // namespace primer::thrust

@@ -38,6 +38,10 @@ inline constexpr int u_theta = 3;
 inline constexpr int mu = 4;
 }  // namespace polar
 
+// Formulations of the problem (seed sections 3, 4); the psi-as-state (section 6) and the
+// orbital-linear (section 7, theta independent) ones are to follow.
+enum class formulation { polar, huv };
+
 // The engine of seed section 2.
 struct rocket {
   double a = 0.1405;            // acceleration factor F / (g* M*), > 0
