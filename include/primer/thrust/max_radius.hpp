@@ -18,9 +18,12 @@
 // makes lambda_mu > 0 before t_f, so Hbar_1 > 0 and the maximum principle itself keeps full thrust
 // (eq. 3.6); the solution's maximum-condition check confirms it.
 //
-// Automatic start (no user guess): the engine's homotopy (solve/optimal_control.hpp): the linear
-// minimum-energy guess, the energy-optimal problem on the nonlinear dynamics, the thrust bound
-// scaled down to a, then the cost homotopy to the bang-bang throttle.
+// Automatic start (no user guess), a homotopy on the throttle law with l2 = eps (magnitude
+// sat(sigma / eps, 0, a), the extremals of max r(t_f) - (eps/2) int |u|^2): at eps = 10 the thrust
+// is small and the shooting nearly linear, started from the adjoint of the running cost along the
+// uncontrolled circle (nu = 0); eps falls geometrically to 1e-6 by solve/continuation.hpp, then the
+// bang-bang law (eps = 0) is shot. (The generic solve_optimal_control's p0 = 0 guess puts the
+// ball set's switching function exactly at zero and its first propagation fails.)
 #include <string>
 #include <vector>
 
