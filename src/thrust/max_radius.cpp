@@ -25,8 +25,10 @@ void max_radius_problem::validate() const {
 // sat(sigma / eps, 0, a) (pmp/control_law.hpp). For large eps the thrust is small, the arc stays
 // near the departure circle and the shooting equations are nearly linear; the first costate guess
 // is the adjoint of the running cost alone (nu = 0, p(t_f) = 0, integrated backwards along the
-// uncontrolled circle); eps = 10 converges from it in a few iterations. eps then falls geometrically to eps_min, and the bang-bang law (eps = 0)
-// is shot from there. The extremals of every member are those of max r(t_f) - (eps/2) int |u|^2.
+// uncontrolled circle); eps = 10 converges from it in a few iterations. The bang-bang law
+// (eps = 0) is shot straight from there; if that fails, eps falls geometrically to eps_min by
+// continuation and the bang-bang law is shot from the end of the path. The extremals of every
+// member are those of max r(t_f) - (eps/2) int |u|^2.
 namespace {
 
 // What differs between the formulations: the model, the terminal function, the departure state.
@@ -44,7 +46,7 @@ struct huv_case {
 };
 
 template <class Case>
-max_radius_solution solve_in(const max_radius_problem& problem) {
+max_radius_solution solve_in(const max_radius_problem& problem, const max_radius_options& options) {
   const auto start = std::chrono::steady_clock::now();
   constexpr int n = 5;
   using system = pmp::extremal_system<typename Case::model, pmp::ball_set<2>>;
@@ -99,27 +101,46 @@ max_radius_solution solve_in(const max_radius_problem& problem) {
     return finish(solve::status::not_converged,
                   std::string("small-thrust start (eps = 10): ") + solve::to_string(r0.status));
   out.stages.push_back("small-thrust start eps = 10: " + std::to_string(r0.iterations) + " iterations");
-  auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
-  auto at = [&](double lambda, const Eigen::VectorXd& guess) {
-    auto r = make(eps_of(lambda)).solve(guess, nl);
-    sum.iterations += r.iterations;
-    sum.evaluations += r.evaluations;
-    return r;
-  };
-  const auto c = solve::continue_path(at, 0.0, 1.0, r0.y);
-  sum.continuation_steps = c.steps;
-  if (!c.success)
-    return finish(solve::status::not_converged, "throttle homotopy stopped at eps = " + format_number(eps_of(c.lambda)));
-  out.stages.push_back("throttle homotopy eps 10 -> 1e-6: " + std::to_string(c.steps) + " steps");
   const shooter fin = make(0.0);
-  auto rf = fin.solve(c.y, nl_final);
-  sum.iterations += rf.iterations;
-  sum.evaluations += rf.evaluations;
-  // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
-  if (rf.status != solve::nonlinear_status::converged && !(rf.residual_norm <= 1e-11))
-    return finish(solve::status::not_converged, std::string("bang-bang throttle from eps = 1e-6: ") +
-                                                    solve::to_string(rf.status));
-  out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations");
+  auto accepted = [](const solve::nonlinear_result& r) {
+    // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
+    return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-11;
+  };
+  // First the bang-bang law straight from the small-thrust solution (its costate already steers
+  // close to the optimum); when that fails, the homotopy in eps.
+  solve::nonlinear_options direct_budget = nl_final;
+  direct_budget.max_iterations = 15;
+  solve::nonlinear_result rf;
+  if (options.direct_start) {
+    rf = fin.solve(r0.y, direct_budget);
+    sum.iterations += rf.iterations;
+    sum.evaluations += rf.evaluations;
+  }
+  if (options.direct_start && accepted(rf)) {
+    out.stages.push_back("bang-bang throttle straight from eps = 10: " + std::to_string(rf.iterations) +
+                         " iterations");
+  } else {
+    auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
+    auto at = [&](double lambda, const Eigen::VectorXd& guess) {
+      auto r = make(eps_of(lambda)).solve(guess, nl);
+      sum.iterations += r.iterations;
+      sum.evaluations += r.evaluations;
+      return r;
+    };
+    const auto c = solve::continue_path(at, 0.0, 1.0, r0.y);
+    sum.continuation_steps = c.steps;
+    if (!c.success)
+      return finish(solve::status::not_converged,
+                    "throttle homotopy stopped at eps = " + format_number(eps_of(c.lambda)));
+    out.stages.push_back("throttle homotopy eps 10 -> 1e-6: " + std::to_string(c.steps) + " steps");
+    rf = fin.solve(c.y, nl_final);
+    sum.iterations += rf.iterations;
+    sum.evaluations += rf.evaluations;
+    if (!accepted(rf))
+      return finish(solve::status::not_converged, std::string("bang-bang throttle from eps = 1e-6: ") +
+                                                      solve::to_string(rf.status));
+    out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations");
+  }
   const Eigen::VectorXd y = rf.y;
   Eigen::VectorXd F;
   fin.residual(y, F, nullptr);
@@ -152,9 +173,10 @@ max_radius_solution solve_in(const max_radius_problem& problem) {
 
 }  // namespace
 
-max_radius_solution solve_max_radius(const max_radius_problem& problem) {
+max_radius_solution solve_max_radius(const max_radius_problem& problem, const max_radius_options& options) {
   problem.validate();
-  return problem.formulation == formulation::huv ? solve_in<huv_case>(problem) : solve_in<polar_case>(problem);
+  return problem.formulation == formulation::huv ? solve_in<huv_case>(problem, options)
+                                                 : solve_in<polar_case>(problem, options);
 }
 
 polar_point polar_at(const max_radius_solution& s, double t) {

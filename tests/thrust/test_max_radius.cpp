@@ -40,6 +40,17 @@ TEST(MaxRadius, BrysonHoPublishedFinalRadius) {
   EXPECT_TRUE(near(s.final_mass, 1 - 0.0749 * 3.32, 1e-12));
 }
 
+// The homotopy path (taken when the direct bang-bang shot fails) reaches the same extremal.
+TEST(MaxRadius, HomotopyPathGivesTheSameExtremal) {
+  const auto& direct = bryson_ho();
+  const auto s = solve_max_radius({}, {.direct_start = false});
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  EXPECT_GT(s.summary.continuation_steps, 0);
+  EXPECT_LE(s.summary.residual_norm, 1e-10);
+  EXPECT_TRUE(near(s.final_radius, direct.final_radius, 1e-11));
+  EXPECT_LE((s.costate0 - direct.costate0).norm(), 1e-9 * direct.costate0.norm());
+}
+
 TEST(MaxRadius, QualityEvidence) {
   const auto& s = bryson_ho();
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;

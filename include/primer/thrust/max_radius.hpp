@@ -21,8 +21,9 @@
 // Automatic start (no user guess), a homotopy on the throttle law with l2 = eps (magnitude
 // sat(sigma / eps, 0, a), the extremals of max r(t_f) - (eps/2) int |u|^2): at eps = 10 the thrust
 // is small and the shooting nearly linear, started from the adjoint of the running cost along the
-// uncontrolled circle (nu = 0); eps falls geometrically to 1e-6 by solve/continuation.hpp, then the
-// bang-bang law (eps = 0) is shot. (The generic solve_optimal_control's p0 = 0 guess puts the
+// uncontrolled circle (nu = 0); the bang-bang law (eps = 0) is shot from there, or, if that fails
+// (or max_radius_options::direct_start is false), after eps has fallen geometrically to 1e-6 by
+// solve/continuation.hpp. (The generic solve_optimal_control's p0 = 0 guess puts the
 // ball set's switching function exactly at zero and its first propagation fails.)
 #include <string>
 #include <vector>
@@ -55,6 +56,12 @@ struct max_radius_model : polar_model {
   S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
     return -weight * x(polar::u_r);
   }
+};
+
+struct max_radius_options {
+  // Shoot the bang-bang throttle straight from the small-thrust solution; false (or when that
+  // fails) goes through the homotopy in eps first.
+  bool direct_start = true;
 };
 
 // The (h, u, v) model with the running cost -u / h = dr/dt (r = 1 / h).
@@ -103,7 +110,7 @@ struct max_radius_solution {
 };
 
 // Solves the problem by the indirect engine. Numerical failure is a status with a reason.
-max_radius_solution solve_max_radius(const max_radius_problem& problem);
+max_radius_solution solve_max_radius(const max_radius_problem& problem, const max_radius_options& options = {});
 
 // The extremal at time t as a polar point with the seed's (Mayer) multipliers, whatever the
 // formulation solved: lambda = p + grad r(x) (p the engine's Lagrange costate; H_L = p . f + dr/dt
