@@ -27,6 +27,16 @@ void bm_bryson_ho_solve(benchmark::State& state) {
 }
 BENCHMARK(bm_bryson_ho_solve)->Unit(benchmark::kMillisecond);
 
+void bm_bryson_ho_solve_huv(benchmark::State& state) {
+  max_radius_problem p;
+  p.formulation = formulation::huv;
+  for (auto _ : state) {
+    const auto s = solve_max_radius(p);
+    benchmark::DoNotOptimize(s.final_radius);
+  }
+}
+BENCHMARK(bm_bryson_ho_solve_huv)->Unit(benchmark::kMillisecond);
+
 // A point on an e = 0.3 orbit with a general costate (lambda_theta, H != 0: every term of 7.18-7.22).
 polar_point coast_start() {
   const double e = 0.3, p_semi = 1.1 * (1 + e), Z = 1 / std::sqrt(p_semi), f = 0.4;
