@@ -37,11 +37,13 @@ void bm_bryson_ho_solve_huv(benchmark::State& state) {
 }
 BENCHMARK(bm_bryson_ho_solve_huv)->Unit(benchmark::kMillisecond);
 
-// A point on an e = 0.3 orbit with a general costate (lambda_theta, H != 0: every term of 7.18-7.22).
+// A point on an e = 0.3 orbit with a general costate (lambda_theta, H != 0: every term
+// of 7.18-7.22).
 polar_point coast_start() {
   const double e = 0.3, p_semi = 1.1 * (1 + e), Z = 1 / std::sqrt(p_semi), f = 0.4;
   polar_point p;
-  p.x << p_semi / (1 + e * std::cos(f)), 0.3 + f, Z * e * std::sin(f), Z * (1 + e * std::cos(f)), 1.25;
+  p.x << p_semi / (1 + e * std::cos(f)), 0.3 + f, Z * e * std::sin(f), Z * (1 + e * std::cos(f)),
+      1.25;
   p.lambda << 0.3, 0.2, -0.4, 0.7, -0.5;
   p.H = polar_h0<double>(p.x, p.lambda);
   return p;
@@ -53,7 +55,8 @@ double span(const polar_point& p, double revolutions) {
 
 polar_point integrate(const polar_point& p, double t1, double tol) {
   polar_model model;
-  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
+  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(
+      model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
   vec10 z0;
   z0 << p.x, p.lambda;
   ode::options o;

@@ -12,9 +12,13 @@ namespace {
 constexpr const char* context = "thrust coast";
 
 // The bracketed functions of E in eqs. (7.18) and (7.22), each zero at the pericentre E = 0.
-double g_p(double E, double e) { return (1 + e * e) * std::sin(E) - 1.5 * e * E - 0.25 * e * std::sin(2 * E); }
+double g_p(double E, double e) {
+  return (1 + e * e) * std::sin(E) - 1.5 * e * E - 0.25 * e * std::sin(2 * E);
+}
 double g_q(double E, double e) { return 1 - std::cos(E) - 0.25 * e * (1 - std::cos(2 * E)); }
-double g_r(double E, double e) { return 3 * E + e * (e * e - 5) * std::sin(E) + 0.5 * e * e * std::sin(2 * E); }
+double g_r(double E, double e) {
+  return 3 * E + e * (e * e - 5) * std::sin(E) + 0.5 * e * e * std::sin(2 * E);
+}
 
 // Coefficients of the Lambda_t terms: P, Q, R (7.18), (7.22).
 struct lambda_t_coefficients {
@@ -30,7 +34,8 @@ void require_polar_domain(const vec5& x) {
   require_finite(context, "r", x(polar::r));
   if (!(x(polar::r) > 0)) throw_input_error(context, "r", "> 0", x(polar::r));
   require_finite(context, "u_theta", x(polar::u_theta));
-  if (!(x(polar::u_theta) > 0)) throw_input_error(context, "u_theta", "> 0 (prograde)", x(polar::u_theta));
+  if (!(x(polar::u_theta) > 0))
+    throw_input_error(context, "u_theta", "> 0 (prograde)", x(polar::u_theta));
 }
 
 }  // namespace
@@ -106,12 +111,12 @@ orbital_linear_point coast_orbital_linear_at(const coast_elements& c, double t) 
   orbital_linear_point o;
   o.theta = c.theta0 + f;
   o.t = t;
-  o.z = c.Z;                                   // (7.9)
-  o.u_r = c.Z * c.e * std::sin(f);             // (7.10)
-  o.u_theta = c.Z * (1 + c.e * std::cos(f));   // (7.11)
-  o.mu = c.mu;                                 // (7.12)
+  o.z = c.Z;                                  // (7.9)
+  o.u_r = c.Z * c.e * std::sin(f);            // (7.10)
+  o.u_theta = c.Z * (1 + c.e * std::cos(f));  // (7.11)
+  o.mu = c.mu;                                // (7.12)
   const auto k = coefficients(c);
-  const double P = c.P0 + k.p * g_p(E, c.e);   // (7.18)
+  const double P = c.P0 + k.p * g_p(E, c.e);  // (7.18)
   const double Q = c.Q0 - k.q * g_q(E, c.e);
   o.Lambda_u_r = P * std::sin(f) + Q * std::cos(f);  // (7.15)
   o.Lambda_u_theta = P * std::cos(f) - Q * std::sin(f);
@@ -122,7 +127,9 @@ orbital_linear_point coast_orbital_linear_at(const coast_elements& c, double t) 
   return o;
 }
 
-polar_point coast_at(const coast_elements& c, double t) { return to_polar(coast_orbital_linear_at(c, t)); }
+polar_point coast_at(const coast_elements& c, double t) {
+  return to_polar(coast_orbital_linear_at(c, t));
+}
 
 double coast_k(const coast_elements& c) {
   return c.e * c.Z * c.Q0 + c.Lambda_t / (c.Z * c.Z * c.Z * (1 + c.e) * (1 + c.e));  // (7.23)
@@ -149,11 +156,13 @@ Eigen::Vector2d eq_7_19(const coast_elements& c, double E) {
   const double a = c.Lambda_t / (std::pow(c.Z, 4) * s * s);
   // (7.15) x (7.18) multiplied out; the printed (7.19) lacks the factor e of the secular terms
   // and has a different sin E coefficient in Lambda_u_theta (docs/SEEDS.md).
-  const double ur = c.P0 * rs * sE + c.Q0 * (cE - e) +
-                    a * (2 * (1 + e) * (1 - cE) + 0.5 * e * e * (1 - std::cos(2 * E)) - 3 * e * E * sE);
-  const double ut = c.P0 * (cE - e) - c.Q0 * rs * sE +
-                    (a / rs) * (3 * e * e * E - 3 * e * E * cE + (2 - 3 * e - 2 * e * e - 1.25 * e * e * e) * sE +
-                                2.5 * e * e * std::sin(2 * E) - 0.25 * e * e * e * std::sin(3 * E));
+  const double ur =
+      c.P0 * rs * sE + c.Q0 * (cE - e) +
+      a * (2 * (1 + e) * (1 - cE) + 0.5 * e * e * (1 - std::cos(2 * E)) - 3 * e * E * sE);
+  const double ut =
+      c.P0 * (cE - e) - c.Q0 * rs * sE +
+      (a / rs) * (3 * e * e * E - 3 * e * E * cE + (2 - 3 * e - 2 * e * e - 1.25 * e * e * e) * sE +
+                  2.5 * e * e * std::sin(2 * E) - 0.25 * e * e * e * std::sin(3 * E));
   return {ur, ut};
 }
 

@@ -6,7 +6,8 @@ namespace primer::thrust {
 
 namespace {
 constexpr const char* context = "thrust (h, u, v)";
-void require_point(const vec5& x, const vec5& l, double H, double t, int radial, const char* radial_name) {
+void require_point(const vec5& x, const vec5& l, double H, double t, int radial,
+                   const char* radial_name) {
   for (int k = 0; k < 5; ++k) {
     require_finite(context, "x", x(k));
     require_finite(context, "lambda", l(k));
@@ -26,7 +27,8 @@ huv_point to_huv(const polar_point& p) {
   q.x << 1 / r, p.x(polar::theta), ur / r, ut / r, p.x(polar::mu);  // (4.1)
   // (4.3) solved for the new multipliers.
   const double lu = r * p.lambda(polar::u_r), lv = r * p.lambda(polar::u_theta);
-  q.lambda << -r * r * p.lambda(polar::r) - r * ur * p.lambda(polar::u_r) - r * ut * p.lambda(polar::u_theta),
+  q.lambda << -r * r * p.lambda(polar::r) - r * ur * p.lambda(polar::u_r) -
+                  r * ut * p.lambda(polar::u_theta),
       p.lambda(polar::theta), lu, lv, p.lambda(polar::mu);
   return q;
 }
@@ -38,7 +40,8 @@ polar_point to_polar(const huv_point& q) {
   p.t = q.t;
   p.H = q.H;
   p.x << 1 / h, q.x(huv::theta), u / h, v / h, q.x(huv::mu);
-  p.lambda << -h * h * q.lambda(huv::h) - u * h * q.lambda(huv::u) - v * h * q.lambda(huv::v),  // (4.3)
+  p.lambda << -h * h * q.lambda(huv::h) - u * h * q.lambda(huv::u) -
+                  v * h * q.lambda(huv::v),  // (4.3)
       q.lambda(huv::theta), h * q.lambda(huv::u), h * q.lambda(huv::v), q.lambda(huv::mu);
   return p;
 }

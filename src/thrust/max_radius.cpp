@@ -1,8 +1,8 @@
 #include "primer/thrust/max_radius.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -42,7 +42,9 @@ struct huv_case {
   using model = max_radius_huv_model;
   using terminal = circular_arrival_huv;
   static constexpr thrust::formulation kind = formulation::huv;
-  static vec5 departure(double r0) { return {1.0 / r0, 0.0, 0.0, std::pow(r0, -1.5), 1.0}; }  // (4.1)
+  static vec5 departure(double r0) {
+    return {1.0 / r0, 0.0, 0.0, std::pow(r0, -1.5), 1.0};
+  }  // (4.1)
 };
 
 template <class Case>
@@ -87,7 +89,8 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     zf.template head<n>() = bc.x0;
     zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);  // theta is index 1 in both
     ode::options o = prop.ode;
-    auto rhs = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z, Eigen::Matrix<double, 2 * n, 1>& dz) {
+    auto rhs = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z,
+                   Eigen::Matrix<double, 2 * n, 1>& dz) {
       dz = sh.system().rhs(0, t, z);  // piece 0: engine off
     };
     const auto back = ode::integrate<2 * n>(rhs, problem.tf, zf, 0.0, o);
@@ -100,7 +103,8 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   if (r0.status != solve::nonlinear_status::converged)
     return finish(solve::status::not_converged,
                   std::string("small-thrust start (eps = 10): ") + solve::to_string(r0.status));
-  out.stages.push_back("small-thrust start eps = 10: " + std::to_string(r0.iterations) + " iterations");
+  out.stages.push_back("small-thrust start eps = 10: " + std::to_string(r0.iterations) +
+                       " iterations");
   const shooter fin = make(0.0);
   auto accepted = [](const solve::nonlinear_result& r) {
     // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
@@ -117,8 +121,8 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     sum.evaluations += rf.evaluations;
   }
   if (options.direct_start && accepted(rf)) {
-    out.stages.push_back("bang-bang throttle straight from eps = 10: " + std::to_string(rf.iterations) +
-                         " iterations");
+    out.stages.push_back("bang-bang throttle straight from eps = 10: " +
+                         std::to_string(rf.iterations) + " iterations");
   } else {
     auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
     auto at = [&](double lambda, const Eigen::VectorXd& guess) {
@@ -137,8 +141,9 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     sum.iterations += rf.iterations;
     sum.evaluations += rf.evaluations;
     if (!accepted(rf))
-      return finish(solve::status::not_converged, std::string("bang-bang throttle from eps = 1e-6: ") +
-                                                      solve::to_string(rf.status));
+      return finish(
+          solve::status::not_converged,
+          std::string("bang-bang throttle from eps = 1e-6: ") + solve::to_string(rf.status));
     out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations");
   }
   const Eigen::VectorXd y = rf.y;
@@ -164,16 +169,20 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   });
   out.min_switching = smin;
   if (!out.extremal.switches.empty() || !(smin > 0.0))
-    return finish(solve::status::not_converged,
-                  "the extremal found has a coast (Hbar_1 <= 0): not the always-on maximum-radius solution");
+    return finish(
+        solve::status::not_converged,
+        "the extremal found has a coast (Hbar_1 <= 0): not the always-on maximum-radius solution");
   if (!(sum.residual_norm <= 1e-10))
-    return finish(solve::status::not_converged, "boundary residual " + format_number(sum.residual_norm) + " > 1e-10");
-  return finish(solve::status::optimal, "indirect shooting after the throttle homotopy from small thrust");
+    return finish(solve::status::not_converged,
+                  "boundary residual " + format_number(sum.residual_norm) + " > 1e-10");
+  return finish(solve::status::optimal,
+                "indirect shooting after the throttle homotopy from small thrust");
 }
 
 }  // namespace
 
-max_radius_solution solve_max_radius(const max_radius_problem& problem, const max_radius_options& options) {
+max_radius_solution solve_max_radius(const max_radius_problem& problem,
+                                     const max_radius_options& options) {
   problem.validate();
   return problem.formulation == formulation::huv ? solve_in<huv_case>(problem, options)
                                                  : solve_in<polar_case>(problem, options);

@@ -22,8 +22,8 @@ using primer::test::near;
 using vec10 = Eigen::Matrix<double, 10, 1>;
 constexpr double pi = std::numbers::pi;
 
-// The independent computation: RKF78 at rtol = atol = tol (1e-15 unless given) on z = [x; lambda] with the engine's right-hand
-// side in the coast mode (throttle piece 0, u = 0).
+// The independent computation: RKF78 at rtol = atol = tol (1e-15 unless given) on z = [x; lambda]
+// with the engine's right-hand side in the coast mode (throttle piece 0, u = 0).
 polar_point integrate_coast(const polar_point& p, double t1, double tol = 1e-15) {
   polar_model model;
   model.c = 2.0;
@@ -47,13 +47,14 @@ polar_point integrate_coast(const polar_point& p, double t1, double tol = 1e-15)
 
 // A point on an orbit of pericentre radius rp and eccentricity e at true anomaly f, with the
 // multipliers lambda (lambda_r adjusted so that H0 = H when `set_h` is true).
-polar_point make_point(double rp, double e, double f, double theta0, vec5 lambda, bool set_h = false,
-                       double H = 0.0) {
+polar_point make_point(double rp, double e, double f, double theta0, vec5 lambda,
+                       bool set_h = false, double H = 0.0) {
   const double p_semi = rp * (1 + e);
   const double Z = 1 / std::sqrt(p_semi);
   polar_point p;
   p.t = 0.3;
-  p.x << p_semi / (1 + e * std::cos(f)), theta0 + f, Z * e * std::sin(f), Z * (1 + e * std::cos(f)), 1.25;
+  p.x << p_semi / (1 + e * std::cos(f)), theta0 + f, Z * e * std::sin(f), Z * (1 + e * std::cos(f)),
+      1.25;
   p.lambda = lambda;
   if (set_h) {
     // H0 is affine in lambda_r with slope u_r (eq. 3.2).
@@ -69,9 +70,12 @@ polar_point make_point(double rp, double e, double f, double theta0, vec5 lambda
 // each vector, the multipliers growing secularly when Lambda_t != 0).
 void expect_same(const polar_point& a, const polar_point& b, double tol) {
   const double sx = 1 + b.x.norm(), sl = 1 + b.lambda.norm();
-  EXPECT_LE((a.x - b.x).norm(), tol * sx) << "state\n" << a.x.transpose() << "\n" << b.x.transpose();
-  EXPECT_LE((a.lambda - b.lambda).norm(), tol * sl)
-      << "multipliers\n" << a.lambda.transpose() << "\n" << b.lambda.transpose();
+  EXPECT_LE((a.x - b.x).norm(), tol * sx) << "state\n"
+                                          << a.x.transpose() << "\n"
+                                          << b.x.transpose();
+  EXPECT_LE((a.lambda - b.lambda).norm(), tol * sl) << "multipliers\n"
+                                                    << a.lambda.transpose() << "\n"
+                                                    << b.lambda.transpose();
   EXPECT_TRUE(near(a.H, b.H, tol, tol * sl));
 }
 

@@ -63,20 +63,23 @@ TEST(Huv, EngineRightHandSideIsEquations57AndTheAdjointOfSection5) {
     const int mode = sys.mode_at(0.0, z);
     const vec10 dz = sys.rhs(mode, 0.0, z);
     const double h = q.x(0), u = q.x(2), v = q.x(3), mu = q.x(4);
-    const double lh = q.lambda(0), lt = q.lambda(1), lu = q.lambda(2), lv = q.lambda(3), lmu = q.lambda(4);
-    const double L = std::hypot(lu, lv);  // (4.7)
+    const double lh = q.lambda(0), lt = q.lambda(1), lu = q.lambda(2), lv = q.lambda(3),
+                 lmu = q.lambda(4);
+    const double L = std::hypot(lu, lv);              // (4.7)
     const double sin_psi = lu / L, cos_psi = lv / L;  // (4.6)
-    const double hbar1 = h * L + mu * lmu / c;  // (4.5) maximised
+    const double hbar1 = h * L + mu * lmu / c;        // (4.5) maximised
     const double xi = hbar1 > 0 ? 1.0 : 0.0;
     on += xi > 0;
     vec10 expected;
-    expected << -u * h, v, v * v - u * u - h * h * h + a * xi * mu * h * sin_psi, -2 * u * v + a * xi * mu * h * cos_psi,
-        a * xi * mu * mu / c,
+    expected << -u * h, v, v * v - u * u - h * h * h + a * xi * mu * h * sin_psi,
+        -2 * u * v + a * xi * mu * h * cos_psi, a * xi * mu * mu / c,
         // -dH/dh from (4.4)-(4.5); -dH/du and -dH/dv as written in section 5 (before 5.1).
-        u * lh + 3 * h * h * lu - a * xi * mu * L, 0.0, h * lh + 2 * u * lu + 2 * v * lv, -lt - 2 * v * lu + 2 * u * lv,
-        -a * xi * (h * L + 2 * mu * lmu / c);
-    for (int i = 0; i < 10; ++i) EXPECT_TRUE(near(dz(i), expected(i), 1e-13, 1e-14)) << "component " << i;
-    EXPECT_TRUE(near(sys.hamiltonian(mode, 0.0, z), huv_h0<double>(q.x, q.lambda) + a * xi * mu * hbar1, 1e-13, 1e-14));
+        u * lh + 3 * h * h * lu - a * xi * mu * L, 0.0, h * lh + 2 * u * lu + 2 * v * lv,
+        -lt - 2 * v * lu + 2 * u * lv, -a * xi * (h * L + 2 * mu * lmu / c);
+    for (int i = 0; i < 10; ++i)
+      EXPECT_TRUE(near(dz(i), expected(i), 1e-13, 1e-14)) << "component " << i;
+    EXPECT_TRUE(near(sys.hamiltonian(mode, 0.0, z),
+                     huv_h0<double>(q.x, q.lambda) + a * xi * mu * hbar1, 1e-13, 1e-14));
     EXPECT_TRUE(near(huv_h1_max<double>(q.x, q.lambda, c), hbar1, 1e-15, 1e-15));
   }
   EXPECT_GT(on, trials / 5);
@@ -100,7 +103,8 @@ TEST(Huv, CanonicalTransformationPreservesHamiltonianSteeringAndFlow) {
     const int mp = ps.mode_at(0.0, zp), mq = hs.mode_at(0.0, zq);
     EXPECT_EQ(mp, mq);
     EXPECT_TRUE(near(hs.hamiltonian(mq, 0.0, zq), ps.hamiltonian(mp, 0.0, zp), 1e-13, 1e-13));
-    EXPECT_TRUE(near(huv_h1_max<double>(q.x, q.lambda, c), polar_h1_max<double>(p.x, p.lambda, c), 1e-13, 1e-14));
+    EXPECT_TRUE(near(huv_h1_max<double>(q.x, q.lambda, c), polar_h1_max<double>(p.x, p.lambda, c),
+                     1e-13, 1e-14));
     EXPECT_TRUE(near(std::atan2(q.lambda(huv::u), q.lambda(huv::v)),
                      std::atan2(p.lambda(polar::u_r), p.lambda(polar::u_theta)), 1e-13, 1e-14));
   }
@@ -115,8 +119,10 @@ TEST(Huv, CanonicalTransformationPreservesHamiltonianSteeringAndFlow) {
     const auto ep = ode::integrate<10>(rp, 0.0, stack(p.x, p.lambda), 3.0, o);
     const auto eq = ode::integrate<10>(rq, 0.0, stack(q.x, q.lambda), 3.0, o);
     const polar_point mapped = to_polar(huv_point{3.0, eq.x.head<5>(), eq.x.tail<5>(), 0.0});
-    EXPECT_LE((mapped.x - ep.x.head<5>()).norm(), 1e-11 * (1 + ep.x.head<5>().norm())) << "mode " << mode;
-    EXPECT_LE((mapped.lambda - ep.x.tail<5>()).norm(), 1e-11 * (1 + ep.x.tail<5>().norm())) << "mode " << mode;
+    EXPECT_LE((mapped.x - ep.x.head<5>()).norm(), 1e-11 * (1 + ep.x.head<5>().norm()))
+        << "mode " << mode;
+    EXPECT_LE((mapped.lambda - ep.x.tail<5>()).norm(), 1e-11 * (1 + ep.x.tail<5>().norm()))
+        << "mode " << mode;
   }
 }
 
@@ -146,10 +152,12 @@ TEST(Huv, BrysonHoExtremalsOfBothFormulationsMapOntoEachOther) {
 TEST(Huv, BadInputNamesTheField) {
   polar_point p;
   p.x << -1, 0, 0, 1, 1;
-  EXPECT_EQ(primer::test::input_error_message([&] { to_huv(p); }), "thrust (h, u, v): 'r' must be > 0, got -1");
+  EXPECT_EQ(primer::test::input_error_message([&] { to_huv(p); }),
+            "thrust (h, u, v): 'r' must be > 0, got -1");
   huv_point q;
   q.x << 0, 0, 0, 1, 1;
-  EXPECT_EQ(primer::test::input_error_message([&] { to_polar(q); }), "thrust (h, u, v): 'h' must be > 0, got 0");
+  EXPECT_EQ(primer::test::input_error_message([&] { to_polar(q); }),
+            "thrust (h, u, v): 'h' must be > 0, got 0");
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <boost/math/interpolators/cardinal_quintic_b_spline.hpp>
-
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -68,7 +67,8 @@ TEST(MaxRadius, QualityEvidence) {
   const vec5 pf = s.extremal.flow.x.tail<5>();
   EXPECT_TRUE(near(pf(polar::theta), 0.0, 0, 1e-11));
   EXPECT_TRUE(near(pf(polar::mu), 0.0, 0, 1e-11));
-  EXPECT_TRUE(near(pf(polar::r) + 1, 1 + pf(polar::u_theta) / (2 * std::pow(xf(polar::r), 1.5)), 1e-11));
+  EXPECT_TRUE(
+      near(pf(polar::r) + 1, 1 + pf(polar::u_theta) / (2 * std::pow(xf(polar::r), 1.5)), 1e-11));
   // Brute-force maximum condition over the thrust direction: H1(psi) of eq. (3.3) on a grid of 720
   // angles never exceeds its value at the primer direction (3.4), at 200 instants.
   for (int k = 0; k <= 200; ++k) {
@@ -90,8 +90,8 @@ vec5 fly(const Steering& psi, const max_radius_problem& p) {
   const double a = p.engine.a, c = p.engine.c;
   auto rhs = [&](double t, const vec5& x, vec5& dx) {
     const double r = x(0), ur = x(2), ut = x(3), mu = x(4), ps = psi(t);
-    dx << ur, ut / r, ut * ut / r - 1 / (r * r) + a * mu * std::sin(ps), -ur * ut / r + a * mu * std::cos(ps),
-        a * mu * mu / c;
+    dx << ur, ut / r, ut * ut / r - 1 / (r * r) + a * mu * std::sin(ps),
+        -ur * ut / r + a * mu * std::cos(ps), a * mu * mu / c;
   };
   vec5 x0;
   x0 << p.r0, 0, 0, 1 / std::sqrt(p.r0), 1;
@@ -114,7 +114,8 @@ TEST(MaxRadius, FeasiblePerturbationsOfTheSteeringLowerTheFinalRadius) {
     psi[k] = std::atan2(z(5 + polar::u_r), z(5 + polar::u_theta));
     if (k > 0) psi[k] += 2 * pi * std::round((psi[k - 1] - psi[k]) / (2 * pi));
   }
-  const boost::math::interpolators::cardinal_quintic_b_spline<double> spline(psi.data(), psi.size(), 0.0, h);
+  const boost::math::interpolators::cardinal_quintic_b_spline<double> spline(psi.data(), psi.size(),
+                                                                             0.0, h);
   // The state-only propagation under the extremal's steering (from its dense output) reproduces the
   // engine's r(t_f); the spline (end conditions estimated) is within 1e-9 of it, and the
   // perturbations below are compared with the spline's own r_star.
@@ -129,7 +130,8 @@ TEST(MaxRadius, FeasiblePerturbationsOfTheSteeringLowerTheFinalRadius) {
   const double r_star = fly([&](double t) { return spline(t); }, prob)(0);
   EXPECT_TRUE(near(r_star, s.final_radius, 1e-9));
 
-  // Perturbation modes: psi* + d sum_k c_k sin(k pi t / tf) (k = 1..4), restored by b_1 + b_2 t / tf.
+  // Perturbation modes: psi* + d sum_k c_k sin(k pi t / tf) (k = 1..4), restored by b_1 + b_2 t /
+  // tf.
   auto steering = [&](const Eigen::Vector4d& c, double d, const Eigen::Vector2d& b) {
     return [&spline, &prob, c, d, b](double t) {
       double v = spline(t) + b(0) + b(1) * t / prob.tf;

@@ -38,7 +38,8 @@ TEST(Polar, EngineRightHandSideIsEquations37And38) {
   const double a = 0.1405, c = 1.8758;
   polar_model model;
   model.c = c;
-  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, a, 0.0, 0.0)}, 0.0);
+  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(
+      model, {pmp::scalar_law(0.0, a, 0.0, 0.0)}, 0.0);
   std::mt19937_64 rng(31);
   int on = 0, off = 0;
   const int trials = primer::test::trials(1000, 100);
@@ -50,22 +51,24 @@ TEST(Polar, EngineRightHandSideIsEquations37And38) {
     const vec10 dz = sys.rhs(mode, 0.0, z);
     const double r = p.x(0), ur = p.x(2), ut = p.x(3), mu = p.x(4);
     const double lr = p.l(0), lt = p.l(1), lur = p.l(2), lut = p.l(3), lmu = p.l(4);
-    const double lam = std::hypot(lur, lut);              // (3.4)
+    const double lam = std::hypot(lur, lut);  // (3.4)
     const double sin_psi = lur / lam, cos_psi = lut / lam;
-    const double hbar1 = lam + mu * lmu / c;              // (3.5)
-    const double xi = hbar1 > 0 ? 1.0 : 0.0;              // (3.6)
+    const double hbar1 = lam + mu * lmu / c;  // (3.5)
+    const double xi = hbar1 > 0 ? 1.0 : 0.0;  // (3.6)
     (xi > 0 ? on : off)++;
     vec10 expected;
-    expected << ur, ut / r, ut * ut / r - 1 / (r * r) + a * xi * mu * sin_psi, -ur * ut / r + a * xi * mu * cos_psi,
-        a * xi * mu * mu / c,
+    expected << ur, ut / r, ut * ut / r - 1 / (r * r) + a * xi * mu * sin_psi,
+        -ur * ut / r + a * xi * mu * cos_psi, a * xi * mu * mu / c,
         // Section 3, after (3.28): the adjoint equations as printed, plus the thrust terms of H.
-        lt * ut / (r * r) + lur * (ut * ut / (r * r) - 2 / (r * r * r)) - lut * ur * ut / (r * r), 0.0,
-        -lr + lut * ut / r, -lt / r - 2 * lur * ut / r + lut * ur / r,
+        lt * ut / (r * r) + lur * (ut * ut / (r * r) - 2 / (r * r * r)) - lut * ur * ut / (r * r),
+        0.0, -lr + lut * ut / r, -lt / r - 2 * lur * ut / r + lut * ur / r,
         -a * xi * (lam + 2 * mu * lmu / c);
-    for (int i = 0; i < 10; ++i) EXPECT_TRUE(near(dz(i), expected(i), 1e-13, 1e-14)) << "component " << i;
+    for (int i = 0; i < 10; ++i)
+      EXPECT_TRUE(near(dz(i), expected(i), 1e-13, 1e-14)) << "component " << i;
     // Switching function mu Hbar_1 (3.5) and H = H0 + a xi mu Hbar_1 (3.1).
     EXPECT_TRUE(near(sys.switching(0.0, z)(0), mu * hbar1, 1e-14, 1e-15));
-    EXPECT_TRUE(near(sys.hamiltonian(mode, 0.0, z), polar_h0<double>(p.x, p.l) + a * xi * mu * hbar1, 1e-13, 1e-14));
+    EXPECT_TRUE(near(sys.hamiltonian(mode, 0.0, z),
+                     polar_h0<double>(p.x, p.l) + a * xi * mu * hbar1, 1e-13, 1e-14));
     EXPECT_TRUE(near(polar_h1_max<double>(p.x, p.l, c), hbar1, 1e-15, 1e-15));
   }
   EXPECT_GT(on, trials / 5);
@@ -77,7 +80,8 @@ TEST(Polar, EngineRightHandSideIsEquations37And38) {
 TEST(Polar, ZeroPrimerStaysZeroAndMuSquaredLambdaMuIsConstant) {
   polar_model model;
   model.c = 2.0;
-  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
+  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(
+      model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
   vec10 z;
   z << 1.2, 0.0, 0.1, 0.9, 1.3, 0, 0, 0, 0, -0.7;
   const vec10 dz = sys.rhs(0, 0.0, z);
@@ -92,10 +96,12 @@ TEST(Polar, ZeroPrimerStaysZeroAndMuSquaredLambdaMuIsConstant) {
 TEST(Polar, RocketValidation) {
   rocket r;
   r.a = 0;
-  EXPECT_EQ(primer::test::input_error_message([&] { r.validate(); }), "limited_thrust: 'a' must be > 0, got 0");
+  EXPECT_EQ(primer::test::input_error_message([&] { r.validate(); }),
+            "limited_thrust: 'a' must be > 0, got 0");
   r = {};
   r.c = -2;
-  EXPECT_EQ(primer::test::input_error_message([&] { r.validate(); }), "limited_thrust: 'c' must be > 0, got -2");
+  EXPECT_EQ(primer::test::input_error_message([&] { r.validate(); }),
+            "limited_thrust: 'c' must be > 0, got -2");
   r = {};
   r.a = std::nan("");
   EXPECT_EQ(primer::test::input_error_message([&] { r.validate(); }),

@@ -6,11 +6,13 @@
 // corrected as derived in docs/SEEDS.md ("Fraeijs de Veubeke 1965 (limited thrust)"):
 //   canonical change (7.1)-(7.2): z = 1 / (r u_theta), theta the independent variable,
 //     lambda_r = -z^2 u_theta Lambda_z, lambda_theta = -K, lambda_u_r = Lambda_u_r,
-//     lambda_u_theta = Lambda_u_theta - (z / u_theta) Lambda_z, lambda_mu = Lambda_mu, H = -Lambda_t;
+//     lambda_u_theta = Lambda_u_theta - (z / u_theta) Lambda_z, lambda_mu = Lambda_mu, H =
+//     -Lambda_t;
 //   coast integrals (7.9)-(7.13): z = Z, u_r = Z e sin f, u_theta = Z (1 + e cos f), mu = M,
 //     1 / r = Z^2 (1 + e cos f), f = theta - theta_0 the true anomaly;
 //   multipliers (7.15): Lambda_u_r = P sin f + Q cos f, Lambda_u_theta = P cos f - Q sin f, with
-//     (7.18) P = P0 + 2 Lambda_t / (Z^4 (1-e^2)^{5/2}) [(1 + e^2) sin E - (3/2) e E - (e/4) sin 2E],
+//     (7.18) P = P0 + 2 Lambda_t / (Z^4 (1-e^2)^{5/2}) [(1 + e^2) sin E - (3/2) e E - (e/4) sin
+//     2E],
 //            Q = Q0 - 2 Lambda_t / (Z^4 (1-e^2)^2) [1 - cos E - (e/4) (1 - cos 2E)]
 //     (the printed (7.18) has (1-e^2)^{3/2} and "- 3/2 E" in P: both slips, see SEEDS.md);
 //   (7.21)-(7.22): Lambda_z + Lambda_u_theta = R0 + Lambda_t / (Z^4 (1-e^2)^{5/2})
@@ -59,15 +61,15 @@ polar_point to_polar(const orbital_linear_point& o);
 
 // The constants of a coast: eqs. (7.9)-(7.13), (7.18), (7.22), (7.24).
 struct coast_elements {
-  double Z = 0.0;         // reciprocal angular momentum (7.9)
-  double e = 0.0;         // eccentricity (7.13)
-  double theta0 = 0.0;    // polar angle of the pericentre (7.13)
-  double t0 = 0.0;        // epoch of the pericentre (7.24)
+  double Z = 0.0;                       // reciprocal angular momentum (7.9)
+  double e = 0.0;                       // eccentricity (7.13)
+  double theta0 = 0.0;                  // polar angle of the pericentre (7.13)
+  double t0 = 0.0;                      // epoch of the pericentre (7.24)
   double P0 = 0.0, Q0 = 0.0, R0 = 0.0;  // multiplier constants at the pericentre (7.18), (7.22)
-  double Lambda_t = 0.0;  // -H, constant
-  double K = 0.0;         // -lambda_theta, constant
-  double mu = 0.0;        // (7.12)
-  double Lambda_mu = 0.0; // constant on a coast
+  double Lambda_t = 0.0;                // -H, constant
+  double K = 0.0;                       // -lambda_theta, constant
+  double mu = 0.0;                      // (7.12)
+  double Lambda_mu = 0.0;               // constant on a coast
   [[nodiscard]] double mean_motion() const;  // Z^3 (1 - e^2)^{3/2}
 };
 

@@ -71,12 +71,14 @@ S huv_h0(const Eigen::Matrix<S, 5, 1>& x, const Eigen::Matrix<S, 5, 1>& l) {
   const S& h = x(huv::h);
   const S& u = x(huv::u);
   const S& v = x(huv::v);
-  return -u * h * l(huv::h) + v * l(huv::theta) + (v * v - u * u - h * h * h) * l(huv::u) - 2.0 * u * v * l(huv::v);
+  return -u * h * l(huv::h) + v * l(huv::theta) + (v * v - u * u - h * h * h) * l(huv::u) -
+         2.0 * u * v * l(huv::v);
 }
 template <class S>
 S huv_h1_max(const Eigen::Matrix<S, 5, 1>& x, const Eigen::Matrix<S, 5, 1>& l, double c) {
   using std::sqrt;
-  return x(huv::h) * sqrt(l(huv::u) * l(huv::u) + l(huv::v) * l(huv::v)) + x(huv::mu) * l(huv::mu) / c;
+  return x(huv::h) * sqrt(l(huv::u) * l(huv::u) + l(huv::v) * l(huv::v)) +
+         x(huv::mu) * l(huv::mu) / c;
 }
 
 // A point of the (h, u, v) formulation: time, state (h, theta, u, v, mu), multipliers

@@ -25,10 +25,9 @@
 // (or max_radius_options::direct_start is false), after eps has fallen geometrically to 1e-6 by
 // solve/continuation.hpp. (The generic solve_optimal_control's p0 = 0 guess puts the
 // ball set's switching function exactly at zero and its first propagation fails.)
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "primer/solve/shooting.hpp"
 #include "primer/solve/summary.hpp"
@@ -39,9 +38,9 @@
 namespace primer::thrust {
 
 struct max_radius_problem {
-  rocket engine;          // a, c of seed section 2 (defaults: Bryson and Ho's)
-  double tf = 3.32;       // duration, > 0
-  double r0 = 1.0;        // radius of the departure circle, > 0
+  rocket engine;     // a, c of seed section 2 (defaults: Bryson and Ho's)
+  double tf = 3.32;  // duration, > 0
+  double r0 = 1.0;   // radius of the departure circle, > 0
   // The formulation the engine shoots in: polar (r, theta, u_r, u_theta, mu) or section 4's
   // (h, u, v); the two give the same extremal, mapped by the canonical transformation (huv.hpp).
   thrust::formulation formulation = formulation::polar;
@@ -85,7 +84,8 @@ struct circular_arrival {
   }
 };
 
-// The same in (h, u, v): u_r = u / h = 0 and u_theta = v / h = h^{1/2}, i.e. psi = (u, v - h^{3/2}).
+// The same in (h, u, v): u_r = u / h = 0 and u_theta = v / h = h^{1/2}, i.e. psi = (u, v -
+// h^{3/2}).
 struct circular_arrival_huv {
   static constexpr int count = 2;
   static constexpr int parameters = 0;
@@ -99,18 +99,19 @@ struct circular_arrival_huv {
 
 struct max_radius_solution {
   solve::summary summary;
-  double final_radius = 0.0;       // r(t_f)
-  double final_mass = 0.0;         // M(t_f) / M* = 1 / mu(t_f)
-  double hamiltonian = 0.0;        // the constant H (engine form; equals the seed's H, see above)
-  double min_switching = 0.0;      // min over the samples of Hbar_1 (> 0: full thrust throughout)
+  double final_radius = 0.0;   // r(t_f)
+  double final_mass = 0.0;     // M(t_f) / M* = 1 / mu(t_f)
+  double hamiltonian = 0.0;    // the constant H (engine form; equals the seed's H, see above)
+  double min_switching = 0.0;  // min over the samples of Hbar_1 (> 0: full thrust throughout)
   thrust::formulation formulation = formulation::polar;  // of `extremal` and `costate0`
-  Eigen::Matrix<double, 5, 1> costate0;  // engine costate p(0) in that formulation
-  solve::extremal<10> extremal;    // the trajectory with its dense output, in that formulation
+  Eigen::Matrix<double, 5, 1> costate0;                  // engine costate p(0) in that formulation
+  solve::extremal<10> extremal;  // the trajectory with its dense output, in that formulation
   std::vector<std::string> stages;
 };
 
 // Solves the problem by the indirect engine. Numerical failure is a status with a reason.
-max_radius_solution solve_max_radius(const max_radius_problem& problem, const max_radius_options& options = {});
+max_radius_solution solve_max_radius(const max_radius_problem& problem,
+                                     const max_radius_options& options = {});
 
 // The extremal at time t as a polar point with the seed's (Mayer) multipliers, whatever the
 // formulation solved: lambda = p + grad r(x) (p the engine's Lagrange costate; H_L = p . f + dr/dt

@@ -24,7 +24,6 @@
 // Planar: the state layout and the terminal functions name their components, so a 3-D model
 // (r, two angles, three velocity components) can sit beside this one without changing the engine.
 #include <Eigen/Core>
-
 #include <cmath>
 
 namespace primer::thrust {
@@ -44,8 +43,8 @@ enum class formulation { polar, huv };
 
 // The engine of seed section 2.
 struct rocket {
-  double a = 0.1405;            // acceleration factor F / (g* M*), > 0
-  double c = 0.1405 / 0.0749;   // exhaust velocity V_e / sqrt(r* g*), > 0
+  double a = 0.1405;           // acceleration factor F / (g* M*), > 0
+  double c = 0.1405 / 0.0749;  // exhaust velocity V_e / sqrt(r* g*), > 0
   // Throws primer::input_error naming the field, the range and the value.
   void validate() const;
 };
@@ -92,8 +91,8 @@ S polar_h0(const Eigen::Matrix<S, 5, 1>& x, const Eigen::Matrix<S, 5, 1>& l) {
   const S& r = x(polar::r);
   const S& ur = x(polar::u_r);
   const S& ut = x(polar::u_theta);
-  return l(polar::r) * ur + l(polar::theta) * ut / r + l(polar::u_r) * (ut * ut / r - 1.0 / (r * r)) -
-         l(polar::u_theta) * ur * ut / r;
+  return l(polar::r) * ur + l(polar::theta) * ut / r +
+         l(polar::u_r) * (ut * ut / r - 1.0 / (r * r)) - l(polar::u_theta) * ur * ut / r;
 }
 template <class S>
 S polar_h1_max(const Eigen::Matrix<S, 5, 1>& x, const Eigen::Matrix<S, 5, 1>& l, double c) {
