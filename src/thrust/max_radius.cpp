@@ -25,10 +25,10 @@ void max_radius_problem::validate() const {
 // sat(sigma / eps, 0, a) (pmp/control_law.hpp). For large eps the thrust is small, the arc stays
 // near the departure circle and the shooting equations are nearly linear; the first costate guess
 // is the adjoint of the running cost alone (nu = 0, p(t_f) = 0, integrated backwards along the
-// uncontrolled circle); eps = 10 converges from it in a few iterations. The bang-bang law
-// (eps = 0) is shot straight from there; if that fails, eps falls geometrically to eps_min by
-// continuation and the bang-bang law is shot from the end of the path. The extremals of every
-// member are those of max r(t_f) - (eps/2) int |u|^2.
+// uncontrolled circle); eps = 10 (100, 1000 if needed) converges from it in a few iterations. The
+// bang-bang law (eps = 0) is shot straight from there; if that fails, eps falls geometrically to
+// eps_min by continuation and the bang-bang law is shot from the end of the path. The extremals of
+// every member are those of max r(t_f) - (eps/2) int |u|^2.
 namespace {
 
 // What differs between the formulations: the model, the terminal function, the departure state.
@@ -80,11 +80,11 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return out;
   };
-  constexpr double eps0 = 10.0, eps_min = 1e-6;
+  constexpr double eps_min = 1e-6;
   Eigen::Matrix<double, n, 1> p0;
   {
     // The adjoint of the running cost along the uncontrolled circle, from p(t_f) = 0.
-    const shooter sh = make(eps0);
+    const shooter sh = make(1.0);  // piece 0 (engine off) does not depend on eps
     Eigen::Matrix<double, 2 * n, 1> zf = Eigen::Matrix<double, 2 * n, 1>::Zero();
     zf.template head<n>() = bc.x0;
     zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);  // theta is index 1 in both
@@ -96,15 +96,24 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     const auto back = ode::integrate<2 * n>(rhs, problem.tf, zf, 0.0, o);
     p0 = back.x.template tail<n>();
   }
-  const shooter first = make(eps0);
-  const auto r0 = first.solve(first.complete_guess(p0, {}, problem.tf), nl);
-  sum.iterations += r0.iterations;
-  sum.evaluations += r0.evaluations;
+  // The smaller the thrust, the more nearly linear the start; eps = 10 is enough for most cases,
+  // longer transfers (t_f = 8 with a = 0.14, tested) need eps = 100 or 1000.
+  double eps0 = 0.0;
+  solve::nonlinear_result r0;
+  for (const double eps : {10.0, 100.0, 1000.0}) {
+    const shooter first = make(eps);
+    r0 = first.solve(first.complete_guess(p0, {}, problem.tf), nl);
+    sum.iterations += r0.iterations;
+    sum.evaluations += r0.evaluations;
+    eps0 = eps;
+    if (r0.status == solve::nonlinear_status::converged) break;
+  }
   if (r0.status != solve::nonlinear_status::converged)
-    return finish(solve::status::not_converged,
-                  std::string("small-thrust start (eps = 10): ") + solve::to_string(r0.status));
-  out.stages.push_back("small-thrust start eps = 10: " + std::to_string(r0.iterations) +
-                       " iterations");
+    return finish(
+        solve::status::not_converged,
+        std::string("small-thrust start (eps = 10, 100, 1000): ") + solve::to_string(r0.status));
+  out.stages.push_back("small-thrust start eps = " + format_number(eps0) + ": " +
+                       std::to_string(r0.iterations) + " iterations");
   const shooter fin = make(0.0);
   auto accepted = [](const solve::nonlinear_result& r) {
     // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
@@ -121,7 +130,7 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     sum.evaluations += rf.evaluations;
   }
   if (options.direct_start && accepted(rf)) {
-    out.stages.push_back("bang-bang throttle straight from eps = 10: " +
+    out.stages.push_back("bang-bang throttle straight from eps = " + format_number(eps0) + ": " +
                          std::to_string(rf.iterations) + " iterations");
   } else {
     auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
@@ -136,7 +145,8 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     if (!c.success)
       return finish(solve::status::not_converged,
                     "throttle homotopy stopped at eps = " + format_number(eps_of(c.lambda)));
-    out.stages.push_back("throttle homotopy eps 10 -> 1e-6: " + std::to_string(c.steps) + " steps");
+    out.stages.push_back("throttle homotopy eps " + format_number(eps0) +
+                         " -> 1e-6: " + std::to_string(c.steps) + " steps");
     rf = fin.solve(c.y, nl_final);
     sum.iterations += rf.iterations;
     sum.evaluations += rf.evaluations;

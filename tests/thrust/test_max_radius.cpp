@@ -50,6 +50,32 @@ TEST(MaxRadius, HomotopyPathGivesTheSameExtremal) {
   EXPECT_LE((s.costate0 - direct.costate0).norm(), 1e-9 * direct.costate0.norm());
 }
 
+// The automatic start beyond Bryson and Ho's data: short and long transfers, weak and strong
+// thrust (t_f = 8 needs the start at eps = 100; with Bryson and Ho's mass rate it ends
+// not_converged in the final bang-bang shot, 0.40 of the mass left, so half the rate here). Each
+// solution carries its PMP evidence; the final mass is 1 - (a / c) t_f exactly (always on).
+TEST(MaxRadius, AutomaticStartOverDurationsAndThrusts) {
+  struct one {
+    double tf, a, rate;
+  };
+  for (const one k : {one{0.5, 0.01, 0.0749}, one{2.0, 0.5, 0.0749}, one{5.0, 0.1405, 0.0749},
+                      one{8.0, 0.1405, 0.03745}}) {
+    max_radius_problem p;
+    p.tf = k.tf;
+    p.engine.a = k.a;
+    p.engine.c = k.a / k.rate;
+    const auto s = solve_max_radius(p);
+    ASSERT_EQ(s.summary.status, solve::status::optimal)
+        << "t_f " << k.tf << " a " << k.a << ": " << s.summary.reason;
+    EXPECT_LE(s.summary.residual_norm, 1e-10);
+    EXPECT_EQ(s.summary.max_condition_violation, 0.0);
+    EXPECT_GT(s.min_switching, 0.0);
+    EXPECT_LE(s.summary.hamiltonian_drift, 1e-9 * (1 + std::abs(s.hamiltonian)));
+    EXPECT_TRUE(near(s.final_mass, 1 - k.rate * k.tf, 1e-12));
+    EXPECT_GT(s.final_radius, 1.0);
+  }
+}
+
 TEST(MaxRadius, QualityEvidence) {
   const auto& s = bryson_ho();
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
