@@ -1,7 +1,10 @@
 #include "primer/run.hpp"
 
+#include <cstdio>
+
 #include "primer/attitude/problem_file.hpp"
 #include "primer/error.hpp"
+#include "primer/thrust/max_radius.hpp"
 #include "primer/version.hpp"
 
 namespace primer {
@@ -29,6 +32,26 @@ std::vector<demo_section> run_demo() {
                    {{"problem", "method", "x0", "T", "status", "cost", "structure"}}};
   for (auto& row : attitude::demo_rows()) att.table.push_back(std::move(row));
   out.push_back(std::move(att));
+
+  demo_section lt{"Limited thrust (seed 002, Fraeijs de Veubeke 1965; Bryson and Ho)",
+                  "Bounded thrust a, exhaust velocity c, inverse-square field, the PMP engine's indirect "
+                  "shooting with an automatic start. Bryson and Ho's maximum-radius transfer from the unit "
+                  "circle in t_f = 3.32 (a = 0.1405, mass rate 0.0749), published r(t_f) = 1.525278, solved "
+                  "in the polar coordinates of section 3 and in section 4's (h, u, v).",
+                  {{"problem", "formulation", "status", "r(t_f)", "boundary residual", "H drift", "min Hbar_1"}}};
+  for (auto f : {thrust::formulation::polar, thrust::formulation::huv}) {
+    thrust::max_radius_problem pb;
+    pb.formulation = f;
+    const auto s = thrust::solve_max_radius(pb);
+    char r[32], res[32], drift[32], sw[32];
+    std::snprintf(r, sizeof r, "%.10f", s.final_radius);
+    std::snprintf(res, sizeof res, "%.1e", s.summary.residual_norm);
+    std::snprintf(drift, sizeof drift, "%.1e", s.summary.hamiltonian_drift);
+    std::snprintf(sw, sizeof sw, "%.3f", s.min_switching);
+    lt.table.push_back({"maximum radius, t_f = 3.32", f == thrust::formulation::polar ? "polar (3.1-3.9)" : "(h, u, v) (4.1-4.7)",
+                        solve::to_string(s.summary.status), r, res, drift, sw});
+  }
+  out.push_back(std::move(lt));
   return out;
 }
 
