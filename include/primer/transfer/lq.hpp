@@ -1,0 +1,400 @@
+#pragma once
+// The linear-quadratic engine: the exact minimum-energy control of a linear time-varying system
+//     x' = A(tau) x + B(tau) u,   J = 1/2 int_{tau0}^{tau0+T} |u|^2 dtau,
+// from a given x(tau0) to affine terminal conditions with free parameters q,
+//     C x(tauf) = d + D q,   tauf = tau0 + T,
+// where C (k x n) selects the constrained terminal combinations (components left out of C are
+// free) and D (k x r) carries the free parameters (the seed's arrival angle Delta-theta).
+//
+// Method (Pontryagin; seed 000_1a232b0191bd1e3e.txt eqs. 3.21-3.24 and the transversality
+// condition 3.43 for this class): H = p.(A x + B u) - |u|^2 / 2 gives u = B^T p, p' = -A^T p. The
+// free terminal components and the terminal constraint give p(tauf) = C^T nu, and stationarity in
+// q (eq. 3.43: sum_i p_i(tauf) dx_i(tauf)/dq = 0) gives D^T nu = 0. With Phi = Phi(tauf, tau0)
+// and the controllability Gramian W = int Phi(tauf, s) B B^T Phi(tauf, s)^T ds,
+//     C Phi x0 + G nu = d + D q,   D^T nu = 0,   G = C W C^T,   J = nu^T G nu / 2.
+// It is solved by the null-space method: D = Q [R; 0], nu = N y with N the last k - r columns of
+// Q, (N^T G N) y = N^T (d - C Phi x0) (the reduced Gramian), then q from R q = Q1^T (G nu - d +
+// C Phi x0). No series: Phi and W come either from integrating
+//     Phi' = A Phi, Phi(tau0) = I;   W' = A W + W A^T + B B^T, W(tau0) = 0
+// with the RKF7(8) integrator of ode/integrator.hpp, or, when the model supplies a closed-form
+// transition(t, s) = Phi(t, s), from it with W by composite Gauss-Legendre quadrature.
+//
+// Quality: the solution is then propagated independently as the Hamiltonian system [x; p; j]
+// (j' = |u|^2 / 2) from (x0, p(tau0) = Phi^T C^T nu), and reports the terminal residual
+// |C x(tauf) - d - D q| of that propagation, the transversality residual |D^T nu| with nu
+// recovered from the propagated p(tauf), the relative difference between the quadrature and
+// the algebraic cost, and the condition number of the reduced Gramian. A singular reduced
+// Gramian (uncontrollable directions, or free parameters that do not enter) is a status, not a
+// NaN: the minimum-norm solution is returned as optimal when the target is nevertheless
+// reachable, else the status is infeasible with J = +inf (the infimum over an empty set).
+//
+// Models: anything with `static constexpr int state_dim, control_dim;` and
+// `a(double tau) -> Matrix<n, n>`, `b(double tau) -> Matrix<n, m>`; optionally
+// `transition(double t, double s) -> Matrix<n, n>` (Phi(t, s)).
+#include <Eigen/Dense>
+#include <boost/math/quadrature/gauss.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <limits>
+#include <memory>
+#include <string>
+
+#include "primer/error.hpp"
+#include "primer/ode/integrator.hpp"
+#include "primer/solve/summary.hpp"
+
+namespace primer::transfer {
+
+template <int R, int C = 1>
+using matrix = Eigen::Matrix<double, R, C>;
+
+template <class M>
+concept linear_model = requires(const M& m, double tau) {
+  { M::state_dim } -> std::convertible_to<int>;
+  { M::control_dim } -> std::convertible_to<int>;
+  { m.a(tau) } -> std::convertible_to<matrix<M::state_dim, M::state_dim>>;
+  { m.b(tau) } -> std::convertible_to<matrix<M::state_dim, M::control_dim>>;
+};
+
+// A model whose state-transition matrix Phi(t, s) is known in closed form.
+template <class M>
+concept closed_form_transition = linear_model<M> && requires(const M& m, double t, double s) {
+  { m.transition(t, s) } -> std::convertible_to<matrix<M::state_dim, M::state_dim>>;
+};
+
+// Terminal conditions and data of one LQ problem.
+template <int N>
+struct lq_problem {
+  double tau0 = 0.0;  // initial time
+  double T = 1.0;     // duration, > 0; tauf = tau0 + T
+  matrix<N> x0 = matrix<N>::Zero();  // x(tau0)
+  Eigen::Matrix<double, Eigen::Dynamic, N> c;  // k x n terminal rows, 1 <= k <= n
+  Eigen::VectorXd d;                           // k right-hand sides
+  Eigen::MatrixXd dq;  // k x r coefficients of the free parameters q (r = 0: none), r <= k
+
+  // Throws primer::input_error naming the field (sizes, finiteness, T > 0).
+  void validate(std::string_view context = "lq") const {
+    require_finite(context, "tau0", tau0);
+    require_finite(context, "T", T);
+    if (!(T > 0.0)) throw_input_error(context, "T", "> 0", T);
+    if (!x0.allFinite()) throw_input_error(context, "x0", "finite", "a non-finite component");
+    const auto k = c.rows();
+    if (k < 1 || k > N)
+      throw_input_error(context, "c", "a matrix of 1 to " + std::to_string(N) + " rows",
+                        std::to_string(k) + " rows");
+    if (d.size() != k)
+      throw_input_error(context, "d", "of size " + std::to_string(k) + " (the rows of c)",
+                        "size " + std::to_string(d.size()));
+    if (dq.size() != 0 && dq.rows() != k)
+      throw_input_error(context, "dq", "a matrix of " + std::to_string(k) + " rows (those of c)",
+                        std::to_string(dq.rows()) + " rows");
+    if (dq.cols() > k)
+      throw_input_error(context, "dq", "at most " + std::to_string(k) + " columns (the rows of c)",
+                        std::to_string(dq.cols()) + " columns");
+    if (!c.allFinite() || !d.allFinite() || !dq.allFinite())
+      throw_input_error(context, "c, d, dq", "finite", "a non-finite entry");
+  }
+};
+
+struct lq_options {
+  // Integration of [Phi; W] and of the Hamiltonian check.
+  ode::options integration = [] {
+    ode::options o;
+    o.rtol = 1e-13;
+    o.atol = 1e-14;
+    return o;
+  }();
+  // An eigenvalue of the reduced Gramian below this times the largest counts as zero: the
+  // problem has uncontrollable directions (or a free parameter that does not enter).
+  double rank_tolerance = 1e-11;
+  // Beyond this relative mismatch of the projected equations the target counts as unreachable.
+  double reachability_tolerance = 1e-8;
+  // Closed-form models: Gauss-Legendre panels of 20 nodes per unit of tau for W.
+  double quadrature_panels_per_unit = 1.0;
+  // Propagate the Hamiltonian system to check the solution (and to give x(tau), p(tau)).
+  bool verify = true;
+};
+
+// Phi(tauf, tau0), W(tauf) and the solution of the terminal and transversality equations.
+template <int N>
+struct lq_core {
+  matrix<N, N> phi = matrix<N, N>::Identity();
+  matrix<N, N> gramian = matrix<N, N>::Zero();
+  Eigen::VectorXd nu;   // terminal multipliers, p(tauf) = C^T nu
+  Eigen::VectorXd q;    // free parameters
+  double cost = 0.0;    // J = nu^T G nu / 2
+  double condition = 1.0;  // condition number of the reduced Gramian N^T G N
+  int rank = 0;            // its numerical rank
+  int reduced_size = 0;    // k - r
+  double projected_residual = 0.0;  // relative |N^T (G nu - r0)|, > 0 when unreachable
+  solve::status status = solve::status::optimal;
+  std::string reason;
+  bool integration_ok = true;
+};
+
+template <int N, int M>
+struct lq_solution {
+  solve::summary summary;
+  double cost = 0.0;             // J
+  Eigen::VectorXd q;             // free parameters (e.g. Delta-theta)
+  Eigen::VectorXd nu;            // terminal multipliers
+  matrix<N> p_initial = matrix<N>::Zero();  // p(tau0)
+  matrix<N> p_final = matrix<N>::Zero();    // p(tauf) = C^T nu
+  matrix<N, N> phi = matrix<N, N>::Identity();  // Phi(tauf, tau0)
+  matrix<N, N> gramian = matrix<N, N>::Zero();  // W(tauf)
+  double gramian_condition = 1.0;     // condition number of the reduced Gramian
+  int gramian_rank = 0;               // its numerical rank (of k - r)
+  double terminal_residual = 0.0;     // |C x(tauf) - d - D q| of the propagated solution
+  double transversality_residual = 0.0;  // |D^T nu| / |nu| with nu from the propagated p(tauf)
+  double cost_residual = 0.0;         // |J_quadrature - J| / max(J, tiny)
+  double tau0 = 0.0, tauf = 0.0;
+
+  // The optimal control, state and costate at tau in [tau0, tauf] (clamped); they need
+  // lq_options::verify (the propagated Hamiltonian system), else throw std::logic_error.
+  [[nodiscard]] matrix<M> control(double tau) const { return m_input(tau).transpose() * costate(tau); }
+  [[nodiscard]] matrix<N> state(double tau) const { return path(tau).template head<N>(); }
+  [[nodiscard]] matrix<N> costate(double tau) const { return path(tau).template segment<N>(N); }
+
+  // Internal: set by solve_lq.
+  std::shared_ptr<const ode::dense_trajectory<2 * N + 1>> m_path;
+  std::function<matrix<N, M>(double)> m_input;
+
+ private:
+  [[nodiscard]] matrix<2 * N + 1> path(double tau) const {
+    if (!m_path) throw std::logic_error("lq_solution: no trajectory (solved with verify = false)");
+    return m_path->state(tau);
+  }
+};
+
+namespace detail {
+
+// Phi(tauf, tau0) and W(tauf) by integrating the matrix equations.
+template <linear_model Model>
+bool integrate_transition(const Model& model, double tau0, double tauf, const ode::options& opt,
+                          matrix<Model::state_dim, Model::state_dim>& phi,
+                          matrix<Model::state_dim, Model::state_dim>& w) {
+  constexpr int n = Model::state_dim;
+  constexpr int dim = 2 * n * n;
+  auto rhs = [&model](double t, const matrix<dim>& y, matrix<dim>& dy) {
+    const matrix<n, n> a = model.a(t);
+    const matrix<n, Model::control_dim> b = model.b(t);
+    Eigen::Map<const matrix<n, n>> p(y.data()), g(y.data() + n * n);
+    Eigen::Map<matrix<n, n>> dp(dy.data()), dg(dy.data() + n * n);
+    dp.noalias() = a * p;
+    const matrix<n, n> ag = a * g;
+    dg = ag + ag.transpose();
+    dg.noalias() += b * b.transpose();
+  };
+  matrix<dim> y0 = matrix<dim>::Zero();
+  Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
+  const auto out = ode::integrate<dim>(rhs, tau0, y0, tauf, opt);
+  phi = Eigen::Map<const matrix<n, n>>(out.x.data());
+  const matrix<n, n> g = Eigen::Map<const matrix<n, n>>(out.x.data() + n * n);
+  w = 0.5 * (g + g.transpose());
+  return out.status == ode::status::completed;
+}
+
+// W(tauf) = int Phi(tauf, s) B B^T Phi(tauf, s)^T ds by composite 20-point Gauss-Legendre.
+template <closed_form_transition Model>
+void quadrature_gramian(const Model& model, double tau0, double tauf, double panels_per_unit,
+                        matrix<Model::state_dim, Model::state_dim>& w) {
+  constexpr int n = Model::state_dim;
+  using rule = boost::math::quadrature::gauss<double, 20>;
+  const int panels = std::max(1, static_cast<int>(std::ceil((tauf - tau0) * panels_per_unit)));
+  const double h = (tauf - tau0) / panels;
+  w.setZero();
+  const auto& x = rule::abscissa();
+  const auto& wt = rule::weights();
+  auto add = [&](double s, double weight) {
+    const matrix<n, Model::control_dim> g = model.transition(tauf, s) * model.b(s);
+    w.noalias() += weight * g * g.transpose();
+  };
+  for (int k = 0; k < panels; ++k) {
+    const double mid = tau0 + (k + 0.5) * h;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double weight = 0.5 * h * wt[i];
+      if (x[i] == 0.0) {
+        add(mid, weight);
+      } else {
+        add(mid + 0.5 * h * x[i], weight);
+        add(mid - 0.5 * h * x[i], weight);
+      }
+    }
+  }
+  w = 0.5 * (w + w.transpose());
+}
+
+// Terminal and transversality equations by the null-space method, given Phi and W.
+template <int N>
+void solve_terminal(const lq_problem<N>& pb, const lq_options& opt, lq_core<N>& core) {
+  const Eigen::Index k = pb.c.rows();
+  const Eigen::Index r = pb.dq.cols();
+  const Eigen::VectorXd r0 = pb.d - pb.c * (core.phi * pb.x0);
+  const Eigen::MatrixXd g = pb.c * core.gramian * pb.c.transpose();
+  Eigen::MatrixXd null_basis = Eigen::MatrixXd::Identity(k, k);
+  Eigen::MatrixXd q1, rr;
+  if (r > 0) {
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr(pb.dq);
+    const Eigen::MatrixXd qfull = qr.householderQ() * Eigen::MatrixXd::Identity(k, k);
+    null_basis = qfull.rightCols(k - r);
+    q1 = qfull.leftCols(r);
+    rr = qr.matrixQR().topLeftCorner(r, r).template triangularView<Eigen::Upper>();
+  }
+  core.reduced_size = static_cast<int>(k - r);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(k - r);
+  core.rank = 0;
+  core.condition = 1.0;
+  if (k - r > 0) {
+    const Eigen::MatrixXd gr = null_basis.transpose() * g * null_basis;
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(gr);
+    const Eigen::VectorXd ev = es.eigenvalues();
+    const double top = ev.cwiseAbs().maxCoeff();
+    const double floor = opt.rank_tolerance * top;
+    const Eigen::VectorXd rhs = es.eigenvectors().transpose() * (null_basis.transpose() * r0);
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(k - r);
+    for (Eigen::Index i = 0; i < k - r; ++i)
+      if (top > 0.0 && ev(i) > floor) {
+        z(i) = rhs(i) / ev(i);
+        ++core.rank;
+      }
+    y = es.eigenvectors() * z;
+    const double low = ev.minCoeff();
+    core.condition = low > 0.0 ? top / low : std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd miss = gr * y - null_basis.transpose() * r0;
+    const double scale = std::max(r0.norm(), std::numeric_limits<double>::min());
+    core.projected_residual = miss.norm() / scale;
+  }
+  core.nu = null_basis * y;
+  core.q = Eigen::VectorXd::Zero(r);
+  if (r > 0) {
+    // D must have full column rank for q to be determined.
+    const double dmax = rr.diagonal().cwiseAbs().maxCoeff();
+    const double dmin = rr.diagonal().cwiseAbs().minCoeff();
+    if (!(dmin > 1e-12 * dmax)) {
+      core.status = solve::status::infeasible;
+      core.reason = "the free parameters are not determined: their coefficients dq have rank < " +
+                    std::to_string(r);
+      core.cost = std::numeric_limits<double>::infinity();
+      return;
+    }
+    core.q = rr.template triangularView<Eigen::Upper>().solve(q1.transpose() * (g * core.nu - r0));
+  }
+  core.cost = 0.5 * core.nu.dot(g * core.nu);
+  if (core.projected_residual > opt.reachability_tolerance) {
+    core.status = solve::status::infeasible;
+    core.reason = "the target is not reachable: the reduced controllability Gramian has rank " +
+                  std::to_string(core.rank) + " of " + std::to_string(k - r) +
+                  " and the terminal conditions leave its range (relative miss " +
+                  format_number(core.projected_residual) + ")";
+    core.cost = std::numeric_limits<double>::infinity();
+  } else if (core.rank < k - r) {
+    core.status = solve::status::optimal;
+    core.reason = "minimum-norm solution: the reduced controllability Gramian has rank " +
+                  std::to_string(core.rank) + " of " + std::to_string(k - r) +
+                  " (uncontrollable directions) but the target lies in its range";
+  } else {
+    core.status = solve::status::optimal;
+    core.reason = "exact linear-quadratic solution from the transition matrix and the Gramian";
+  }
+}
+
+}  // namespace detail
+
+// Phi, W and the terminal solution without the check propagation: the cost J and q only, for
+// searches over tau0 or T.
+template <linear_model Model>
+lq_core<Model::state_dim> solve_lq_core(const Model& model, const lq_problem<Model::state_dim>& pb,
+                                        const lq_options& opt = {}) {
+  pb.validate();
+  lq_core<Model::state_dim> core;
+  const double tauf = pb.tau0 + pb.T;
+  if constexpr (closed_form_transition<Model>) {
+    core.phi = model.transition(tauf, pb.tau0);
+    detail::quadrature_gramian(model, pb.tau0, tauf, opt.quadrature_panels_per_unit, core.gramian);
+  } else {
+    core.integration_ok =
+        detail::integrate_transition(model, pb.tau0, tauf, opt.integration, core.phi, core.gramian);
+  }
+  if (!core.integration_ok || !core.phi.allFinite() || !core.gramian.allFinite()) {
+    core.status = solve::status::error;
+    core.reason = "the integration of the transition matrix and the Gramian failed";
+    core.cost = std::numeric_limits<double>::infinity();
+    return core;
+  }
+  detail::solve_terminal(pb, opt, core);
+  return core;
+}
+
+// The exact minimum-energy solution with its quality report.
+template <linear_model Model>
+lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
+                                                           const lq_problem<Model::state_dim>& pb,
+                                                           const lq_options& opt = {}) {
+  constexpr int n = Model::state_dim;
+  constexpr int m = Model::control_dim;
+  const auto start = std::chrono::steady_clock::now();
+  const lq_core<n> core = solve_lq_core(model, pb, opt);
+  lq_solution<n, m> sol;
+  sol.tau0 = pb.tau0;
+  sol.tauf = pb.tau0 + pb.T;
+  sol.cost = core.cost;
+  sol.q = core.q;
+  sol.nu = core.nu;
+  sol.phi = core.phi;
+  sol.gramian = core.gramian;
+  sol.gramian_condition = core.condition;
+  sol.gramian_rank = core.rank;
+  sol.summary.status = core.status;
+  sol.summary.reason = core.reason;
+  sol.m_input = [model](double tau) { return matrix<n, m>(model.b(tau)); };
+  auto finish = [&] {
+    sol.summary.residual_norm = std::hypot(sol.terminal_residual, sol.transversality_residual);
+    sol.summary.wall_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return sol;
+  };
+  if (core.status != solve::status::optimal) return finish();
+  sol.p_final = pb.c.transpose() * core.nu;
+  sol.p_initial = core.phi.transpose() * sol.p_final;
+  if (!opt.verify) return finish();
+
+  // Independent propagation of the Hamiltonian system [x; p; j].
+  constexpr int dim = 2 * n + 1;
+  auto rhs = [&model](double t, const matrix<dim>& z, matrix<dim>& dz) {
+    const matrix<n, n> a = model.a(t);
+    const matrix<n, m> b = model.b(t);
+    const matrix<n> x = z.template head<n>();
+    const matrix<n> p = z.template segment<n>(n);
+    const matrix<m> u = b.transpose() * p;
+    dz.template head<n>() = a * x + b * u;
+    dz.template segment<n>(n) = -a.transpose() * p;
+    dz(2 * n) = 0.5 * u.squaredNorm();
+  };
+  matrix<dim> z0;
+  z0 << pb.x0, sol.p_initial, 0.0;
+  auto traj = std::make_shared<ode::dense_trajectory<dim>>();
+  const auto out = ode::integrate<dim>(rhs, pb.tau0, z0, sol.tauf, opt.integration, {}, traj.get());
+  sol.m_path = traj;
+  if (out.status != ode::status::completed) {
+    sol.summary.status = solve::status::error;
+    sol.summary.reason = std::string("the check propagation failed: ") + ode::to_string(out.status);
+    return finish();
+  }
+  const matrix<n> xf = out.x.template head<n>();
+  const matrix<n> pf = out.x.template segment<n>(n);
+  const Eigen::VectorXd miss = pb.c * xf - pb.d - pb.dq * core.q;
+  sol.terminal_residual = miss.norm();
+  if (pb.dq.cols() > 0) {
+    // nu from the propagated p(tauf) = C^T nu (least squares), then D^T nu (eq. 3.43).
+    const Eigen::VectorXd nu_hat = pb.c.transpose().colPivHouseholderQr().solve(pf);
+    const double scale = std::max(nu_hat.norm(), std::numeric_limits<double>::min());
+    sol.transversality_residual = (pb.dq.transpose() * nu_hat).norm() / scale;
+  }
+  const double jq = out.x(2 * n);
+  sol.cost_residual = std::abs(jq - core.cost) / std::max(core.cost, 1e-300);
+  return finish();
+}
+
+}  // namespace primer::transfer

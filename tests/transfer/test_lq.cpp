@@ -1,0 +1,184 @@
+// The linear-quadratic engine (primer/transfer/lq.hpp) against closed forms derived by hand
+// (docs/SEEDS.md, chapter 3: the double integrator) and against a direct transcription.
+#include "primer/transfer/lq.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "support/errors.hpp"
+#include "support/tolerance.hpp"
+#include "transcription.hpp"
+
+namespace {
+
+using primer::test::near;
+using namespace primer::transfer;
+
+// x'' = u, Phi integrated by the engine.
+struct double_integrator {
+  static constexpr int state_dim = 2, control_dim = 1;
+  [[nodiscard]] matrix<2, 2> a(double) const { return (matrix<2, 2>() << 0, 1, 0, 0).finished(); }
+  [[nodiscard]] matrix<2, 1> b(double) const { return {0.0, 1.0}; }
+};
+
+// The same with its closed-form Phi(t, s): W by quadrature.
+struct double_integrator_closed : double_integrator {
+  [[nodiscard]] matrix<2, 2> transition(double t, double s) const {
+    return (matrix<2, 2>() << 1, t - s, 0, 1).finished();
+  }
+};
+
+// x1' = u, x2' = 0: x2 is uncontrollable.
+struct half_controllable {
+  static constexpr int state_dim = 2, control_dim = 1;
+  [[nodiscard]] matrix<2, 2> a(double) const { return matrix<2, 2>::Zero(); }
+  [[nodiscard]] matrix<2, 1> b(double) const { return {1.0, 0.0}; }
+};
+
+// A parametrically forced oscillator x'' = -(1 + 0.5 cos 2 tau) x + (1 + 0.3 sin tau) u.
+struct mathieu {
+  static constexpr int state_dim = 2, control_dim = 1;
+  [[nodiscard]] matrix<2, 2> a(double t) const {
+    return (matrix<2, 2>() << 0, 1, -1.0 - 0.5 * std::cos(2.0 * t), 0).finished();
+  }
+  [[nodiscard]] matrix<2, 1> b(double t) const { return {0.0, 1.0 + 0.3 * std::sin(t)}; }
+};
+
+lq_problem<2> fixed_end(double tau0, double T, const matrix<2>& x0, const matrix<2>& x1) {
+  lq_problem<2> pb;
+  pb.tau0 = tau0;
+  pb.T = T;
+  pb.x0 = x0;
+  pb.c = Eigen::Matrix2d::Identity();
+  pb.d = x1;
+  pb.dq.resize(2, 0);
+  return pb;
+}
+
+// Closed form (docs/SEEDS.md): with r = (a1 - a0 - v0 T, v1 - v0),
+// J = (6 / T^3) (r1^2 - T r1 r2 + T^2 r2^2 / 3), u(t) = nu1 (tauf - t) + nu2 with
+// nu1 = 12 r1 / T^3 - 6 r2 / T^2, nu2 = -6 r1 / T^2 + 4 r2 / T.
+TEST(LinearQuadratic, DoubleIntegratorMatchesTheClosedForm) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> x(-1.0, 1.0), dur(0.3, 5.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double T = dur(rng), tau0 = 3.0 * x(rng);
+    const matrix<2> x0(x(rng), x(rng)), x1(x(rng), x(rng));
+    const auto sol = solve_lq(double_integrator{}, fixed_end(tau0, T, x0, x1));
+    ASSERT_EQ(sol.summary.status, primer::solve::status::optimal) << sol.summary.reason;
+    const double r1 = x1(0) - x0(0) - x0(1) * T, r2 = x1(1) - x0(1);
+    const double j = 6.0 / (T * T * T) * (r1 * r1 - T * r1 * r2 + T * T * r2 * r2 / 3.0);
+    EXPECT_TRUE(near(sol.cost, j, 1e-11, 1e-14));
+    const double nu1 = 12.0 * r1 / (T * T * T) - 6.0 * r2 / (T * T), nu2 = -6.0 * r1 / (T * T) + 4.0 * r2 / T;
+    for (double f : {0.0, 0.3, 0.77, 1.0}) {
+      const double t = tau0 + f * T;
+      EXPECT_TRUE(near(sol.control(t)(0), nu1 * (tau0 + T - t) + nu2, 1e-9, 1e-10));
+    }
+    EXPECT_LT(sol.terminal_residual, 1e-10);
+    EXPECT_LT(sol.cost_residual, 1e-9);
+  }
+  // Rest to rest over unit distance: J = 6 / T^3.
+  const auto unit = solve_lq(double_integrator{}, fixed_end(0.0, 2.0, {0, 0}, {1, 0}));
+  EXPECT_TRUE(near(unit.cost, 6.0 / 8.0, 1e-12));
+}
+
+TEST(LinearQuadratic, ClosedFormTransitionWithQuadratureGramianAgrees) {
+  const auto pb = fixed_end(0.4, 3.0, {0.1, -0.2}, {1.0, 0.5});
+  const auto a = solve_lq(double_integrator{}, pb);
+  const auto b = solve_lq(double_integrator_closed{}, pb);
+  EXPECT_TRUE(near(b.cost, a.cost, 1e-12));
+  EXPECT_TRUE(near(b.gramian(0, 0), 9.0, 1e-13));  // T^3 / 3
+  EXPECT_TRUE(near(b.gramian(0, 1), 4.5, 1e-13));  // T^2 / 2
+  EXPECT_LT(b.terminal_residual, 1e-10);
+}
+
+// A free final position, either as a free parameter q (x1(T) = q) or as a free component (C has
+// the velocity row only): u is constant, J = (v1 - v0)^2 / (2 T), q = a0 + (v0 + v1) T / 2.
+TEST(LinearQuadratic, FreeParameterAndFreeComponentGiveTheTransversalityOptimum) {
+  const double T = 1.7, a0 = 0.2, v0 = -0.3, v1 = 0.8;
+  lq_problem<2> p = fixed_end(0.0, T, {a0, v0}, {0.0, v1});
+  p.dq = Eigen::Vector2d(1.0, 0.0);
+  const auto s = solve_lq(double_integrator{}, p);
+  ASSERT_EQ(s.summary.status, primer::solve::status::optimal);
+  EXPECT_TRUE(near(s.cost, (v1 - v0) * (v1 - v0) / (2 * T), 1e-12));
+  EXPECT_TRUE(near(s.q(0), a0 + 0.5 * (v0 + v1) * T, 1e-12));
+  EXPECT_LT(s.transversality_residual, 1e-10);
+  EXPECT_TRUE(near(s.control(0.3)(0), (v1 - v0) / T, 1e-10));
+  lq_problem<2> f = p;
+  f.c = Eigen::RowVector2d(0.0, 1.0);
+  f.d = Eigen::VectorXd::Constant(1, v1);
+  f.dq.resize(1, 0);
+  const auto g = solve_lq(double_integrator{}, f);
+  EXPECT_TRUE(near(g.cost, s.cost, 1e-12));
+  EXPECT_TRUE(near(g.state(T)(0), s.q(0), 1e-10));
+}
+
+TEST(LinearQuadratic, UncontrollableDirectionsAreAStatusNotANan) {
+  // Reachable: x2 keeps its value. Minimum-norm solution, J = dx1^2 / (2 T).
+  auto reach = fixed_end(0.0, 2.0, {0.0, 0.5}, {1.0, 0.5});
+  const auto a = solve_lq(half_controllable{}, reach);
+  EXPECT_EQ(a.summary.status, primer::solve::status::optimal);
+  EXPECT_NE(a.summary.reason.find("rank 1 of 2"), std::string::npos) << a.summary.reason;
+  EXPECT_TRUE(near(a.cost, 0.25, 1e-12));
+  EXPECT_EQ(a.gramian_rank, 1);
+  // Unreachable: x2 would have to change.
+  auto far = fixed_end(0.0, 2.0, {0.0, 0.5}, {1.0, 0.6});
+  const auto b = solve_lq(half_controllable{}, far);
+  EXPECT_EQ(b.summary.status, primer::solve::status::infeasible);
+  EXPECT_NE(b.summary.reason.find("not reachable"), std::string::npos) << b.summary.reason;
+  EXPECT_TRUE(std::isinf(b.cost));
+  EXPECT_FALSE(std::isnan(b.gramian_condition));
+  // A free parameter that does not enter (dq = 0) is not determined.
+  auto p = fixed_end(0.0, 2.0, {0.0, 0.0}, {1.0, 0.0});
+  p.dq = Eigen::Vector2d::Zero();
+  const auto c = solve_lq(double_integrator{}, p);
+  EXPECT_EQ(c.summary.status, primer::solve::status::infeasible);
+  EXPECT_NE(c.summary.reason.find("not determined"), std::string::npos) << c.summary.reason;
+}
+
+TEST(LinearQuadratic, TimeVaryingSystemAgreesWithADirectTranscriptionFromAbove) {
+  lq_problem<2> pb = fixed_end(0.3, 4.0, {0.0, 0.2}, {1.0, 0.0});
+  pb.dq = Eigen::Vector2d(1.0, 0.5);  // x(T) = (1, 0) + q (1, 0.5)
+  const auto s = solve_lq(mathieu{}, pb);
+  ASSERT_EQ(s.summary.status, primer::solve::status::optimal);
+  EXPECT_LT(s.terminal_residual, 1e-10);
+  EXPECT_LT(s.transversality_residual, 1e-9);
+  EXPECT_LT(s.cost_residual, 1e-9);
+  const auto t40 = primer::test::transcribe_lq(mathieu{}, pb, 40);
+  const auto t80 = primer::test::transcribe_lq(mathieu{}, pb, 80);
+  const double e40 = t40.cost - s.cost, e80 = t80.cost - s.cost;
+  EXPECT_GT(e80, 0.0);
+  EXPECT_GT(e40, e80);
+  // Second order in the cell width: the error ratio is 4 up to higher-order terms.
+  EXPECT_GT(e40 / e80, 3.5);
+  EXPECT_LT(e40 / e80, 4.5);
+  EXPECT_LT(e80 / s.cost, 1e-3);
+  EXPECT_TRUE(near(t80.q(0), s.q(0), 1e-2));
+}
+
+TEST(LinearQuadratic, BadInputNamesTheFieldTheRangeAndTheValue) {
+  using primer::test::input_error_message;
+  auto pb = fixed_end(0.0, 1.0, {0, 0}, {1, 0});
+  auto bad = pb;
+  bad.T = 0.0;
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }), "lq: 'T' must be > 0, got 0");
+  bad = pb;
+  bad.T = std::nan("");
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),
+            "lq: 'T' must be a finite number, got nan");
+  bad = pb;
+  bad.x0(1) = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),
+            "lq: 'x0' must be finite, got a non-finite component");
+  bad = pb;
+  bad.d = Eigen::Vector3d::Zero();
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),
+            "lq: 'd' must be of size 2 (the rows of c), got size 3");
+  bad = pb;
+  bad.dq = Eigen::MatrixXd::Zero(2, 3);
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),
+            "lq: 'dq' must be at most 2 columns (the rows of c), got 3 columns");
+}
+
+}  // namespace
