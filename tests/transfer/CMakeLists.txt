@@ -1,0 +1,3 @@
+foreach(t lq rotating_frame closed_forms departure)
+  primer_add_test(transfer_${t} test_${t}.cpp)
+endforeach()
