@@ -1,1 +1,208 @@
+// The optimal departure (primer/transfer/departure.hpp) and the seed's section 3.5 cases with the
+// exact rotating-frame model: the rules eq. 3.50 and 3.54, the tau0-independence at T = 2 n pi,
+// Fig. 3.4 (J_opt falls with T) and the out-of-plane period pi (eq. 3.56). The seed's results are
+// first order in eps; each test states the order at which the exact answer should approach them
+// and checks that order by halving or quartering eps.
+#include "primer/transfer/departure.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cstdio>
+#include <numbers>
+
+#include "primer/transfer/closed_forms.hpp"
+#include "support/errors.hpp"
+#include "support/tolerance.hpp"
+
+namespace {
+
+using primer::test::near;
+using namespace primer::transfer;
+constexpr double pi = std::numbers::pi;
+
+double circular_distance(double a, double b) {
+  const double d = std::fmod(std::abs(a - b), 2 * pi);
+  return std::min(d, 2 * pi - d);
+}
+
+TEST(PeriodicMinimum, FindsTheGlobalMinimumAmongSeveral) {
+  // Three local minima of different depths; the reference is a brute-force scan of 2e5 points.
+  auto f = [](double x) { return std::cos(3 * x) + 0.3 * std::cos(x - 1.0) + 0.1 * std::sin(5 * x); };
+  double best = 1e300, arg = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double x = 2 * pi * i / 200000;
+    if (f(x) < best) best = f(x), arg = x;
+  }
+  const auto m = minimise_periodic(f, 2 * pi);
+  EXPECT_GE(m.local_minima, 3);
+  EXPECT_LT(circular_distance(m.argument, arg), 1e-4);
+  EXPECT_LE(m.value, best + 1e-12);
+  EXPECT_FALSE(m.flat);
+  // A constant is flat: every argument is optimal.
+  EXPECT_TRUE(minimise_periodic([](double) { return 2.0; }, 1.0).flat);
+  using primer::test::input_error_message;
+  EXPECT_EQ(input_error_message([&] { minimise_periodic(f, 0.0); }),
+            "minimise_periodic: 'period' must be > 0, got 0");
+  periodic_search_options few;
+  few.scan_points = 4;
+  EXPECT_EQ(input_error_message([&] { minimise_periodic(f, 1.0, few); }),
+            "minimise_periodic: 'scan_points' must be >= 8, got 4");
+}
+
+// Eq. 3.50 (aligned apse lines, E = 1, psi = 0) is the minimiser of the first-order term J^1.
+// With J(eps, tau0 + pi) = J(-eps, tau0) (eq. 3.11 and 3.41 are invariant under tau -> tau + pi,
+// eps -> -eps when psi = 0, E = 1), [J(tau0) - J(tau0 + pi)] / (2 eps) = J^1 + O(eps^2): its
+// minimiser must approach eq. 3.50 at O(eps^2). The exact optimum of J = J^0 + eps J^1 +
+// eps^2 J^2 + ... is moved from it by O(eps): quartering eps divides that distance by about 4.
+TEST(SeedSection35a, OptimalDepartureRuleEq350) {
+  for (double T : {pi, 1.5 * pi, 3 * pi, 5.0}) {
+    const double rule = *departure_rule_aligned(T);
+    double exact_err[2], first_err[2];
+    int k = 0;
+    for (double e : {1e-3, 2.5e-4}) {
+      rotating_frame_problem p;
+      p.eps = e;
+      p.lambda = 0.1;
+      p.T = T;
+      const auto opt = optimal_departure(p);
+      ASSERT_EQ(opt.summary.status, primer::solve::status::optimal);
+      auto j1 = [&](double t) {
+        rotating_frame_problem q = p;
+        q.tau0 = t;
+        const double a = rotating_frame_cost(q);
+        q.tau0 = t + pi;
+        return (a - rotating_frame_cost(q)) / (2 * e);
+      };
+      exact_err[k] = circular_distance(opt.tau0, rule);
+      first_err[k] = circular_distance(minimise_periodic(j1, 2 * pi).argument, rule);
+      ++k;
+    }
+    std::printf("[ measured ] eq. 3.50, T = %.4f: argmin J^1 - rule = %.2e, %.2e; exact "
+                "optimum - rule = %.3e, %.3e (eps = 1e-3, 2.5e-4)\n",
+                T, first_err[0], first_err[1], exact_err[0], exact_err[1]);
+    EXPECT_LT(first_err[0], 2e-4);
+    EXPECT_LT(first_err[1], first_err[0] / 6);  // O(eps^2): 16 up to Brent's 1e-8 resolution
+    EXPECT_GT(exact_err[0] / exact_err[1], 3.0);  // O(eps): 4
+    EXPECT_LT(exact_err[0] / exact_err[1], 5.5);
+  }
+}
+
+// Section 3.5a: "When the transfer time T is 2 n pi, J does not change with tau0": J^1 vanishes,
+// so the spread of J over tau0 is O(eps^2) there (ratio 4 on halving eps) but O(eps) elsewhere.
+TEST(SeedSection35a, CostIndependentOfTau0AtWholeRevolutionsToFirstOrder) {
+  auto spread = [](double T, double e) {
+    rotating_frame_problem p;
+    p.eps = e;
+    p.lambda = 0.1;
+    p.T = T;
+    double lo = 1e300, hi = 0;
+    for (int i = 0; i < 48; ++i) {
+      p.tau0 = i * 2 * pi / 48;
+      const double j = rotating_frame_cost(p);
+      lo = std::min(lo, j);
+      hi = std::max(hi, j);
+    }
+    return (hi - lo) / hi;
+  };
+  for (double T : {2 * pi, 4 * pi}) {
+    const double a = spread(T, 0.02), b = spread(T, 0.01);
+    std::printf("[ measured ] T = %.4f: relative spread of J over tau0 %.3e, %.3e (eps 0.02, 0.01)\n", T, a, b);
+    EXPECT_GT(a / b, 3.5);
+    EXPECT_LT(a / b, 4.5);
+  }
+  const double a = spread(pi, 0.02), b = spread(pi, 0.01);
+  std::printf("[ measured ] T = pi: relative spread %.3e, %.3e\n", a, b);
+  EXPECT_GT(a / b, 1.7);
+  EXPECT_LT(a / b, 2.4);
+}
+
+// Fig. 3.4 (eps = 0.2, aligned): "the cost function J_opt decreases as T increases", on a grid of
+// 25 durations in [0.5, 4 pi], each J_opt the global minimum over tau0.
+TEST(SeedSection35a, Figure34OptimalCostFallsWithTransferTime) {
+  double prev = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= 24; ++i) {
+    rotating_frame_problem p;
+    p.eps = 0.2;
+    p.lambda = 1.0;  // J scales as lambda^2 here: J_opt / lambda^2
+    p.T = 0.5 + i * (4 * pi - 0.5) / 24;
+    const auto r = optimal_departure(p);
+    ASSERT_EQ(r.summary.status, primer::solve::status::optimal);
+    EXPECT_LT(r.cost, prev) << "T = " << p.T;
+    prev = r.cost;
+  }
+}
+
+// Eq. 3.54 (opposite apse lines, E = 1, psi = pi): the optimum of J^0 + eps J^1 with J^0 ~
+// lambda^2 and J^1 ~ lambda; the exact J also holds eps lambda^2 terms (relative size lambda) and
+// eps^2 terms (relative eps / lambda), so with eps = lambda^2 / 10 the distance to the rule is
+// O(lambda): halving lambda halves it.
+TEST(SeedSection35b, OptimalDepartureRuleEq354) {
+  for (double T : {0.5 * pi, pi, 3 * pi}) {
+    double err[2];
+    int k = 0;
+    for (double l : {0.01, 0.005}) {
+      rotating_frame_problem p;
+      p.lambda = l;
+      p.eps = l * l / 10;
+      p.psi = pi;
+      p.T = T;
+      err[k++] = circular_distance(optimal_departure(p).tau0, *departure_rule_opposite(T));
+    }
+    std::printf("[ measured ] eq. 3.54, T = %.4f: exact optimum - rule = %.3e, %.3e (lambda = 0.01, 0.005)\n",
+                T, err[0], err[1]);
+    EXPECT_LT(err[1], 0.07);
+    EXPECT_GT(err[0] / err[1], 1.5);
+    EXPECT_LT(err[0] / err[1], 2.5);
+  }
+}
+
+// Section 3.5c: J3 has period pi in tau0 between circles (eq. 3.56, exact at eps = 0: see
+// test_closed_forms); between ellipses the period-pi symmetry breaks at O(eps).
+TEST(SeedSection35c, OutOfPlanePeriodPiBreaksAtFirstOrderInEps) {
+  auto asym = [](double e) {
+    double worst = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      rotating_frame_problem p;
+      p.eps = e;
+      p.alpha = 0.1;
+      p.phi1 = 0.5 * pi;  // phi1 = phi2 = pi/2 (psi = 0), E = 1, as Fig. 3.10
+      p.T = 2.0;
+      p.tau0 = i * pi / 6;
+      const double a = solve_rotating_frame(p).cost_out_of_plane;
+      p.tau0 += pi;
+      worst = std::max(worst, std::abs(solve_rotating_frame(p).cost_out_of_plane - a) / a);
+    }
+    return worst;
+  };
+  const double a = asym(0.02), b = asym(0.01);
+  std::printf("[ measured ] J3(tau0 + pi) vs J3(tau0): max rel. diff %.3e, %.3e (eps 0.02, 0.01)\n", a, b);
+  EXPECT_GT(a / b, 1.7);
+  EXPECT_LT(a / b, 2.4);
+}
+
+// Fig. 3.12 (alpha = lambda, phi1 = phi2 = pi/2, E = 1, eps = 0.2): in-plane J^1 (period 2 pi) plus
+// out-of-plane J3 (period pi) give several local minima over tau0; the search must return the
+// global one, checked against a brute-force scan of 1200 points.
+TEST(SeedSection35c, Figure312GlobalMinimumAmongSeveralLocalOnes) {
+  for (double T : {1.0, pi, 5.0}) {
+    rotating_frame_problem p;
+    p.eps = 0.2;
+    p.lambda = 0.1;
+    p.alpha = 0.1;
+    p.phi1 = 0.5 * pi;
+    p.T = T;
+    const auto r = optimal_departure(p);
+    double best = 1e300, arg = 0;
+    for (int i = 0; i < 1200; ++i) {
+      p.tau0 = i * 2 * pi / 1200;
+      const double j = rotating_frame_cost(p);
+      if (j < best) best = j, arg = p.tau0;
+    }
+    EXPECT_GE(r.local_minima, 2) << "T = " << T;
+    EXPECT_LT(circular_distance(r.tau0, arg), 2 * pi / 1200);
+    EXPECT_LE(r.cost, best * (1 + 1e-12));
+    EXPECT_LT(r.solution.summary.residual_norm, 1e-9);
+  }
+}
+
+}  // namespace
