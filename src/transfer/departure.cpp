@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace primer::transfer {
 
@@ -53,15 +54,31 @@ periodic_minimum minimise_periodic(const std::function<double(double)>& f, doubl
 }
 
 departure_result optimal_departure(const rotating_frame_problem& pb,
-                                   const periodic_search_options& search, const lq_options& opt) {
+                                   const departure_options& options, const lq_options& opt) {
   const auto start = std::chrono::steady_clock::now();
+  const auto& search = options.search;
   pb.validate();
   rotating_frame_problem trial = pb;
-  auto cost = [&trial, &opt](double tau0) {
+  constexpr double period = 2.0 * std::numbers::pi;
+  std::optional<transition_table<rotating_frame_in_plane>> in_table;
+  std::optional<transition_table<rotating_frame_out_of_plane>> out_table;
+  if (options.sweep) {
+    in_table.emplace(rotating_frame_in_plane{pb.eps}, 0.0, period + pb.T, opt.integration);
+    if (pb.alpha != 0.0)
+      out_table.emplace(rotating_frame_out_of_plane{pb.eps}, 0.0, period + pb.T, opt.integration);
+  }
+  auto cost = [&](double tau0) {
     trial.tau0 = tau0;
-    return rotating_frame_cost(trial, opt);
+    if (!options.sweep) return rotating_frame_cost(trial, opt);
+    const auto in = solve_lq_core(*in_table, in_plane_lq_problem(trial), opt);
+    double j = in.status == solve::status::optimal ? in.cost : std::numeric_limits<double>::infinity();
+    if (out_table) {
+      const auto out = solve_lq_core(*out_table, out_of_plane_lq_problem(trial), opt);
+      j += out.status == solve::status::optimal ? out.cost : std::numeric_limits<double>::infinity();
+    }
+    return j;
   };
-  const periodic_minimum m = minimise_periodic(cost, 2.0 * std::numbers::pi, search);
+  const periodic_minimum m = minimise_periodic(cost, period, search);
   departure_result res;
   res.tau0 = m.argument;
   res.local_minima = m.local_minima;

@@ -66,12 +66,17 @@ TEST(SeedSection35a, OptimalDepartureRuleEq350) {
       p.T = T;
       const auto opt = optimal_departure(p);
       ASSERT_EQ(opt.summary.status, primer::solve::status::optimal);
+      // J^1 is a difference of two J's 1e-4 apart divided by eps: integrate 10 times tighter
+      // than the default, or the rounding of J moves its minimiser by ~1e-5.
+      primer::transfer::lq_options tight;
+      tight.integration.rtol = 1e-13;
+      tight.integration.atol = 1e-14;
       auto j1 = [&](double t) {
         rotating_frame_problem q = p;
         q.tau0 = t;
-        const double a = rotating_frame_cost(q);
+        const double a = rotating_frame_cost(q, tight);
         q.tau0 = t + pi;
-        return (a - rotating_frame_cost(q)) / (2 * e);
+        return (a - rotating_frame_cost(q, tight)) / (2 * e);
       };
       exact_err[k] = circular_distance(opt.tau0, rule);
       first_err[k] = circular_distance(minimise_periodic(j1, 2 * pi).argument, rule);
@@ -199,6 +204,11 @@ TEST(SeedSection35c, Figure312GlobalMinimumAmongSeveralLocalOnes) {
       if (j < best) best = j, arg = p.tau0;
     }
     EXPECT_GE(r.local_minima, 2) << "T = " << T;
+    departure_options direct;
+    direct.sweep = false;  // each trial solved by its own integration instead of the table
+    const auto d = optimal_departure(p, direct);
+    EXPECT_LT(circular_distance(r.tau0, d.tau0), 1e-4);
+    EXPECT_TRUE(near(r.cost, d.cost, 1e-10));
     EXPECT_LT(circular_distance(r.tau0, arg), 2 * pi / 1200);
     EXPECT_LE(r.cost, best * (1 + 1e-12));
     EXPECT_LT(r.solution.summary.residual_norm, 1e-9);

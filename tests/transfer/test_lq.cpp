@@ -157,6 +157,25 @@ TEST(LinearQuadratic, TimeVaryingSystemAgreesWithADirectTranscriptionFromAbove) 
   EXPECT_TRUE(near(t80.q(0), s.q(0), 1e-2));
 }
 
+// A transition table of one span gives every window's Phi and W (from Psi = Phi^-1 and K) as the
+// direct integration does; 1e-10 allows for the digits K(tauf) - K(tau0) costs.
+TEST(TransitionTable, WindowsAgreeWithDirectIntegration) {
+  const transition_table<mathieu> table(mathieu{}, 0.0, 10.0, lq_options{}.integration);
+  ASSERT_TRUE(table.ok());
+  for (auto [t0, t1] : {std::pair{0.5, 4.5}, std::pair{3.0, 9.7}, std::pair{0.0, 10.0}}) {
+    matrix<2, 2> phi, w, phi_d, w_d;
+    table.window(t0, t1, phi, w);
+    primer::transfer::detail::integrate_transition(mathieu{}, t0, t1, lq_options{}.integration, phi_d, w_d);
+    EXPECT_LT((phi - phi_d).norm() / phi_d.norm(), 1e-10);
+    EXPECT_LT((w - w_d).norm() / w_d.norm(), 1e-10);
+    auto pb = fixed_end(t0, t1 - t0, {0.0, 0.2}, {1.0, 0.0});
+    EXPECT_TRUE(near(solve_lq_core(table, pb).cost, solve_lq_core(mathieu{}, pb).cost, 1e-9));
+  }
+  matrix<2, 2> phi, w;
+  EXPECT_EQ(primer::test::input_error_message([&] { table.window(-1.0, 2.0, phi, w); }),
+            "transition_table: 'window' must be inside [0, 10], got [-1, 2]");
+}
+
 TEST(LinearQuadratic, BadInputNamesTheFieldTheRangeAndTheValue) {
   using primer::test::input_error_message;
   auto pb = fixed_end(0.0, 1.0, {0, 0}, {1, 0});

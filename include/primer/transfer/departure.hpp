@@ -49,9 +49,18 @@ struct departure_result {
   rotating_frame_solution solution;  // the full solution at tau0
 };
 
+struct departure_options {
+  periodic_search_options search;
+  // Evaluate J(tau0) on a transition table of [0, 2 pi + T] (lq.hpp: one integration for all
+  // tau0) instead of one integration per trial; the solution at the optimum is always solved
+  // directly. The table's J is accurate to about 1e-9 relative (short T), so the optimum's
+  // location, about sqrt of that relative to J's curvature; off: each trial solved directly.
+  bool sweep = true;
+};
+
 // The transfer pb with its tau0 replaced by the global minimiser of J over [0, 2 pi).
 departure_result optimal_departure(const rotating_frame_problem& pb,
-                                   const periodic_search_options& search = {},
+                                   const departure_options& options = {},
                                    const lq_options& opt = {});
 
 }  // namespace primer::transfer

@@ -102,8 +102,10 @@ struct lq_options {
   // Integration of [Phi; W] and of the Hamiltonian check.
   ode::options integration = [] {
     ode::options o;
-    o.rtol = 1e-13;
-    o.atol = 1e-14;
+    // 1e-12 puts W within about 1e-14 relative of the 1e-13 result (rotating frame, T = pi) at 3/4
+    // of the right-hand-side evaluations.
+    o.rtol = 1e-12;
+    o.atol = 1e-13;
     return o;
   }();
   // An eigenvalue of the reduced Gramian below this times the largest counts as zero: the
@@ -300,7 +302,90 @@ void solve_terminal(const lq_problem<N>& pb, const lq_options& opt, lq_core<N>& 
   }
 }
 
+// The terminal solution once core.phi and core.gramian are set, or the error status.
+template <int N>
+void solve_from_transition(const lq_problem<N>& pb, const lq_options& opt, const char* failure,
+                           lq_core<N>& core) {
+  if (!core.integration_ok || !core.phi.allFinite() || !core.gramian.allFinite()) {
+    core.status = solve::status::error;
+    core.reason = failure;
+    core.cost = std::numeric_limits<double>::infinity();
+    return;
+  }
+  solve_terminal(pb, opt, core);
+}
+
 }  // namespace detail
+
+// Phi and W of every window [tau0, tauf] inside a span [tau_a, tau_b], from one integration of
+//     Psi = Phi(tau_a, tau):  Psi' = -Psi A, Psi(tau_a) = I;   K' = Psi B B^T Psi^T, K(tau_a) = 0,
+// as Phi(tauf, tau0) = Psi(tauf)^{-1} Psi(tau0), W = Psi(tauf)^{-1} (K(tauf) - K(tau0)) Psi(tauf)^{-T},
+// evaluated on the dense output: for searches over tau0 (the optimal departure), where it
+// replaces an integration per trial by two dense evaluations. The difference K(tauf) - K(tau0)
+// costs digits when the window is short against the span (K grows like tau^3 for Hill's
+// equations): J to about 1e-9 relative for T = 0.5 in a span of 6 pi, against 1e-13 direct.
+template <linear_model Model>
+class transition_table {
+ public:
+  static constexpr int n = Model::state_dim;
+  static constexpr int dim = 2 * n * n;
+
+  transition_table(const Model& model, double tau_a, double tau_b, const ode::options& opt) {
+    require_finite("transition_table", "tau_a", tau_a);
+    require_finite("transition_table", "tau_b", tau_b);
+    if (!(tau_b > tau_a)) throw_input_error("transition_table", "tau_b", "> tau_a = " + format_number(tau_a), tau_b);
+    auto rhs = [model](double t, const matrix<dim>& y, matrix<dim>& dy) {
+      const matrix<n, n> a = model.a(t);
+      const matrix<n, Model::control_dim> b = model.b(t);
+      Eigen::Map<const matrix<n, n>> psi(y.data());
+      Eigen::Map<matrix<n, n>> dpsi(dy.data()), dk(dy.data() + n * n);
+      dpsi.noalias() = -psi * a;
+      const matrix<n, Model::control_dim> g = psi * b;
+      dk.noalias() = g * g.transpose();
+    };
+    matrix<dim> y0 = matrix<dim>::Zero();
+    Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
+    const auto out = ode::integrate<dim>(rhs, tau_a, y0, tau_b, opt, {}, &m_traj);
+    m_ok = out.status == ode::status::completed && out.x.allFinite();
+  }
+  [[nodiscard]] bool ok() const { return m_ok; }
+  [[nodiscard]] double tau_a() const { return m_traj.t_begin(); }
+  [[nodiscard]] double tau_b() const { return m_traj.t_end(); }
+
+  // Phi(tauf, tau0) and W(tauf) for tau_a <= tau0 < tauf <= tau_b (throws input_error outside).
+  void window(double tau0, double tauf, matrix<n, n>& phi, matrix<n, n>& w) const {
+    const double slack = 1e-12 * std::max(1.0, std::abs(tau_b()));
+    if (tau0 < tau_a() - slack || tauf > tau_b() + slack)
+      throw_input_error("transition_table", "window",
+                        "inside [" + format_number(tau_a()) + ", " + format_number(tau_b()) + "]",
+                        "[" + format_number(tau0) + ", " + format_number(tauf) + "]");
+    const matrix<dim> y0 = m_traj.state(tau0), y1 = m_traj.state(tauf);
+    const Eigen::PartialPivLU<matrix<n, n>> lu(Eigen::Map<const matrix<n, n>>(y1.data()));
+    phi = lu.solve(Eigen::Map<const matrix<n, n>>(y0.data()));
+    const matrix<n, n> dk = Eigen::Map<const matrix<n, n>>(y1.data() + n * n) -
+                            Eigen::Map<const matrix<n, n>>(y0.data() + n * n);
+    const matrix<n, n> left = lu.solve(dk);            // Psi(tauf)^{-1} dK
+    const matrix<n, n> full = lu.solve(left.transpose());  // Psi^{-1} (Psi^{-1} dK)^T = W^T
+    w = 0.5 * (full + full.transpose());
+  }
+
+ private:
+  ode::dense_trajectory<dim> m_traj;
+  bool m_ok = false;
+};
+
+// The terminal solution for a window of a transition table (no check propagation).
+template <linear_model Model>
+lq_core<Model::state_dim> solve_lq_core(const transition_table<Model>& table,
+                                        const lq_problem<Model::state_dim>& pb,
+                                        const lq_options& opt = {}) {
+  pb.validate();
+  lq_core<Model::state_dim> core;
+  core.integration_ok = table.ok();
+  if (core.integration_ok) table.window(pb.tau0, pb.tau0 + pb.T, core.phi, core.gramian);
+  detail::solve_from_transition(pb, opt, "the integration of the transition table failed", core);
+  return core;
+}
 
 // Phi, W and the terminal solution without the check propagation: the cost J and q only, for
 // searches over tau0 or T.
@@ -317,13 +402,8 @@ lq_core<Model::state_dim> solve_lq_core(const Model& model, const lq_problem<Mod
     core.integration_ok =
         detail::integrate_transition(model, pb.tau0, tauf, opt.integration, core.phi, core.gramian);
   }
-  if (!core.integration_ok || !core.phi.allFinite() || !core.gramian.allFinite()) {
-    core.status = solve::status::error;
-    core.reason = "the integration of the transition matrix and the Gramian failed";
-    core.cost = std::numeric_limits<double>::infinity();
-    return core;
-  }
-  detail::solve_terminal(pb, opt, core);
+  detail::solve_from_transition(
+      pb, opt, "the integration of the transition matrix and the Gramian failed", core);
   return core;
 }
 
