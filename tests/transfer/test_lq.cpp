@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "support/errors.hpp"
@@ -148,6 +149,7 @@ TEST(LinearQuadratic, TimeVaryingSystemAgreesWithADirectTranscriptionFromAbove) 
   const auto t40 = primer::test::transcribe_lq(mathieu{}, pb, 40);
   const auto t80 = primer::test::transcribe_lq(mathieu{}, pb, 80);
   const double e40 = t40.cost - s.cost, e80 = t80.cost - s.cost;
+  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n", s.cost, e40, e80);
   EXPECT_GT(e80, 0.0);
   EXPECT_GT(e40, e80);
   // Second order in the cell width: the error ratio is 4 up to higher-order terms.

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "primer/orbit/elements.hpp"
@@ -100,6 +101,8 @@ double terminal_coefficient_error(double eps) {
 TEST(RotatingFrameTerminal, Eqs341And342AreTheExactGeometryToFirstOrderInEps) {
   const double e1 = terminal_coefficient_error(0.02), e2 = terminal_coefficient_error(0.01),
                e3 = terminal_coefficient_error(0.005);
+  std::printf("[ measured ] eqs. 3.41-3.42 vs exact geometry: max coefficient error %.3e, %.3e, %.3e "
+              "(eps 0.02, 0.01, 0.005)\n", e1, e2, e3);
   EXPECT_LT(e1, 10.0 * 0.02 * 0.02);
   EXPECT_GT(e1 / e2, 3.5);
   EXPECT_GT(e2 / e3, 3.5);
@@ -128,6 +131,7 @@ TEST(RotatingFrameModel, Eqs311And312AreTheFirstOrderOfTheExactLinearisation) {
     return err;
   };
   const double e1 = worst(0.02), e2 = worst(0.01);
+  std::printf("[ measured ] eqs. 3.11-3.12 vs exact linearisation: max |A - A_exact| %.3e, %.3e (eps 0.02, 0.01)\n", e1, e2);
   EXPECT_LT(e1, 40.0 * 0.02 * 0.02);
   EXPECT_GT(e1 / e2, 3.5);
   EXPECT_LT(e1 / e2, 4.5);
@@ -164,6 +168,7 @@ TEST(RotatingFrame, ExactSolutionAgreesWithADirectTranscription) {
                      primer::test::transcribe_lq(mo, pout, 40).cost - sol.cost;
   const auto t80 = primer::test::transcribe_lq(mi, pin, 80);
   const double e80 = t80.cost + primer::test::transcribe_lq(mo, pout, 80).cost - sol.cost;
+  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n", sol.cost, e40, e80);
   EXPECT_GT(e80, 0.0);
   EXPECT_GT(e40 / e80, 3.5);  // h^2
   EXPECT_LT(e40 / e80, 4.5);
