@@ -1,3 +1,3 @@
-foreach(t lq rotating_frame closed_forms departure)
+foreach(t lq rotating_frame closed_forms departure elliptic_linear)
   primer_add_test(transfer_${t} test_${t}.cpp)
 endforeach()
