@@ -56,8 +56,8 @@ double elements_cost(const elements_cost_parameters& p) {
            (3.0 * T * st - 16.0 * sh * sh) *
                (std::cos(2.0 * t0 + T) - 2.0 * E * std::cos(2.0 * t0 + T - w) +
                 E * E * std::cos(2.0 * t0 + T - 2.0 * w)));
-  const double out = p.i_f * p.i_f * (T - st * std::cos(2.0 * t0 + T - 2.0 * p.Omega_f)) /
-                     (T * T - st * st);
+  const double out =
+      p.i_f * p.i_f * (T - st * std::cos(2.0 * t0 + T - 2.0 * p.Omega_f)) / (T * T - st * st);
   return in_plane / (2.0 * a * den) + out;
 }
 

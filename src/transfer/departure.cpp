@@ -1,8 +1,7 @@
 #include "primer/transfer/departure.hpp"
 
-#include <boost/math/tools/minima.hpp>
-
 #include <algorithm>
+#include <boost/math/tools/minima.hpp>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -42,7 +41,8 @@ periodic_minimum minimise_periodic(const std::function<double(double)>& f, doubl
     std::uintmax_t iters = 100;
     const double centre = i * h;
     auto shifted = [&](double t) { return f(wrap(t)); };
-    const auto m = boost::math::tools::brent_find_minima(shifted, centre - h, centre + h, opt.bits, iters);
+    const auto m =
+        boost::math::tools::brent_find_minima(shifted, centre - h, centre + h, opt.bits, iters);
     out.evaluations += static_cast<int>(iters);
     out.candidates.push_back(wrap(m.first));
     if (m.second < out.value) {
@@ -71,10 +71,12 @@ departure_result optimal_departure(const rotating_frame_problem& pb,
     trial.tau0 = tau0;
     if (!options.sweep) return rotating_frame_cost(trial, opt);
     const auto in = solve_lq_core(*in_table, in_plane_lq_problem(trial), opt);
-    double j = in.status == solve::status::optimal ? in.cost : std::numeric_limits<double>::infinity();
+    double j =
+        in.status == solve::status::optimal ? in.cost : std::numeric_limits<double>::infinity();
     if (out_table) {
       const auto out = solve_lq_core(*out_table, out_of_plane_lq_problem(trial), opt);
-      j += out.status == solve::status::optimal ? out.cost : std::numeric_limits<double>::infinity();
+      j +=
+          out.status == solve::status::optimal ? out.cost : std::numeric_limits<double>::infinity();
     }
     return j;
   };
@@ -90,10 +92,11 @@ departure_result optimal_departure(const rotating_frame_problem& pb,
   res.summary = res.solution.summary;
   res.summary.evaluations = m.evaluations;
   if (res.summary.status == solve::status::optimal)
-    res.summary.reason = m.flat ? "J is independent of tau0 (flat scan); tau0 is the scan's best point"
-                                : "global minimum over tau0 of " + std::to_string(m.local_minima) +
-                                      " local minima of a " + std::to_string(search.scan_points) +
-                                      "-point scan, each refined by Brent's method";
+    res.summary.reason = m.flat
+                             ? "J is independent of tau0 (flat scan); tau0 is the scan's best point"
+                             : "global minimum over tau0 of " + std::to_string(m.local_minima) +
+                                   " local minima of a " + std::to_string(search.scan_points) +
+                                   "-point scan, each refined by Brent's method";
   res.summary.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return res;

@@ -32,7 +32,7 @@ in_plane_target in_plane_terminal(const rotating_frame_problem& pb) {
   const double c = std::cos(tf), s = std::sin(tf);
   const double cp = std::cos(tf - pb.psi), sp = std::sin(tf - pb.psi);
   in_plane_target t;
-  t.base << 0.0,                                                          //
+  t.base << 0.0,                                                               //
       -1.5 * l - e * (l * (2.0 * c - 0.5 * E * cp) + 2.0 * c - 2.0 * E * cp),  //
       l + e * (-l * E * cp + c - E * cp),                                      //
       e * (-0.5 * l * E * sp - s + E * sp);
@@ -46,9 +46,9 @@ matrix<2> out_of_plane_terminal(const rotating_frame_problem& pb) {
   const double tf = pb.tau0 + pb.T;
   const double e = pb.eps, E = pb.E, a = pb.alpha, p1 = pb.phi1, p2 = pb.phi1 - pb.psi;
   matrix<2> x;
-  x(0) = a * (std::sin(tf - p1) + e * (std::sin(p1) + 0.5 * E * std::sin(p2) -
-                                       0.5 * E * std::sin(2.0 * tf - 2.0 * p1 + p2) +
-                                       std::sin(2.0 * tf - p1)));
+  x(0) = a * (std::sin(tf - p1) +
+              e * (std::sin(p1) + 0.5 * E * std::sin(p2) -
+                   0.5 * E * std::sin(2.0 * tf - 2.0 * p1 + p2) + std::sin(2.0 * tf - p1)));
   x(1) = a * (std::cos(tf - p1) + e * (-std::cos(p1) + E * std::cos(p2) + std::cos(2.0 * tf - p1)));
   return x;
 }
@@ -80,13 +80,15 @@ rotating_frame_solution solve_rotating_frame(const rotating_frame_problem& pb,
                                              const lq_options& opt) {
   rotating_frame_solution sol;
   sol.in_plane = solve_lq(rotating_frame_in_plane{pb.eps}, in_plane_lq_problem(pb), opt);
-  sol.out_of_plane = solve_lq(rotating_frame_out_of_plane{pb.eps}, out_of_plane_lq_problem(pb), opt);
+  sol.out_of_plane =
+      solve_lq(rotating_frame_out_of_plane{pb.eps}, out_of_plane_lq_problem(pb), opt);
   sol.cost_in_plane = sol.in_plane.cost;
   sol.cost_out_of_plane = sol.out_of_plane.cost;
   sol.cost = sol.cost_in_plane + sol.cost_out_of_plane;
   sol.delta_theta = sol.in_plane.q.size() > 0 ? sol.in_plane.q(0) : 0.0;
-  const auto& worse = sol.in_plane.summary.status != solve::status::optimal ? sol.in_plane.summary
-                                                                            : sol.out_of_plane.summary;
+  const auto& worse = sol.in_plane.summary.status != solve::status::optimal
+                          ? sol.in_plane.summary
+                          : sol.out_of_plane.summary;
   sol.summary.status = worse.status;
   sol.summary.reason = worse.status == solve::status::optimal
                            ? "exact LQ solution of eqs. 3.11-3.12 (in-plane and out-of-plane)"

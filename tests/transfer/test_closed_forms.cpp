@@ -1,12 +1,11 @@
 // The seed's closed forms of chapter 3 (primer/transfer/closed_forms.hpp) against the exact LQ
 // solutions of the rotating-frame model (an independent computation: no closed form inside).
-#include "primer/transfer/closed_forms.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <numbers>
 
+#include "primer/transfer/closed_forms.hpp"
 #include "primer/transfer/rotating_frame.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
@@ -96,8 +95,10 @@ TEST(SeedClosedForms, Eq374AgreesWithTheExactRotatingFrameAtSecondOrder) {
       }
       rel[k++] = worst;
     }
-    std::printf("[ measured ] eq. 3.74 vs exact rotating frame, E = %g, psi = %g: max rel. diff "
-                "%.3e, %.3e, %.3e at s = 0.01, 0.005, 0.0025\n", g.E, g.psi, rel[0], rel[1], rel[2]);
+    std::printf(
+        "[ measured ] eq. 3.74 vs exact rotating frame, E = %g, psi = %g: max rel. diff "
+        "%.3e, %.3e, %.3e at s = 0.01, 0.005, 0.0025\n",
+        g.E, g.psi, rel[0], rel[1], rel[2]);
     // Measured constant: rel ~ 18 s for psi = pi (at T = 5, where J / s^2 is smallest, 0.17), so
     // the bound is 25 s; the orders are the test: ratio 2 per halving (a second-order mismatch
     // would give a ratio near 1).
@@ -112,10 +113,10 @@ TEST(SeedClosedForms, Eq374AgreesWithTheExactRotatingFrameAtSecondOrder) {
 
 TEST(SeedClosedForms, DepartureRulesAndBadInput) {
   // Eq. 3.50 / 3.54 for T in the first and second revolution, reduced to [0, 2 pi).
-  EXPECT_TRUE(near(*departure_rule_aligned(pi), 1.5 * pi, 1e-15));        // -pi/2
-  EXPECT_TRUE(near(*departure_rule_aligned(3 * pi), 1.5 * pi, 1e-15));    // -3pi/2 + pi
-  EXPECT_TRUE(near(*departure_rule_opposite(pi), 0.5 * pi, 1e-15));       // -pi/2 + pi
-  EXPECT_TRUE(near(*departure_rule_opposite(3 * pi), 0.5 * pi, 1e-15));   // -3pi/2 + 2pi
+  EXPECT_TRUE(near(*departure_rule_aligned(pi), 1.5 * pi, 1e-15));       // -pi/2
+  EXPECT_TRUE(near(*departure_rule_aligned(3 * pi), 1.5 * pi, 1e-15));   // -3pi/2 + pi
+  EXPECT_TRUE(near(*departure_rule_opposite(pi), 0.5 * pi, 1e-15));      // -pi/2 + pi
+  EXPECT_TRUE(near(*departure_rule_opposite(3 * pi), 0.5 * pi, 1e-15));  // -3pi/2 + 2pi
   EXPECT_FALSE(departure_rule_aligned(2 * pi).has_value());
   EXPECT_FALSE(departure_rule_opposite(4 * pi).has_value());
   using primer::test::input_error_message;

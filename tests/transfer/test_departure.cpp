@@ -3,14 +3,13 @@
 // Fig. 3.4 (J_opt falls with T) and the out-of-plane period pi (eq. 3.56). The seed's results are
 // first order in eps; each test states the order at which the exact answer should approach them
 // and checks that order by halving or quartering eps.
-#include "primer/transfer/departure.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <numbers>
 
 #include "primer/transfer/closed_forms.hpp"
+#include "primer/transfer/departure.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
 
@@ -27,7 +26,9 @@ double circular_distance(double a, double b) {
 
 TEST(PeriodicMinimum, FindsTheGlobalMinimumAmongSeveral) {
   // Three local minima of different depths; the reference is a brute-force scan of 2e5 points.
-  auto f = [](double x) { return std::cos(3 * x) + 0.3 * std::cos(x - 1.0) + 0.1 * std::sin(5 * x); };
+  auto f = [](double x) {
+    return std::cos(3 * x) + 0.3 * std::cos(x - 1.0) + 0.1 * std::sin(5 * x);
+  };
   double best = 1e300, arg = 0;
   for (int i = 0; i < 200000; ++i) {
     const double x = 2 * pi * i / 200000;
@@ -82,11 +83,12 @@ TEST(SeedSection35a, OptimalDepartureRuleEq350) {
       first_err[k] = circular_distance(minimise_periodic(j1, 2 * pi).argument, rule);
       ++k;
     }
-    std::printf("[ measured ] eq. 3.50, T = %.4f: argmin J^1 - rule = %.2e, %.2e; exact "
-                "optimum - rule = %.3e, %.3e (eps = 1e-3, 2.5e-4)\n",
-                T, first_err[0], first_err[1], exact_err[0], exact_err[1]);
+    std::printf(
+        "[ measured ] eq. 3.50, T = %.4f: argmin J^1 - rule = %.2e, %.2e; exact "
+        "optimum - rule = %.3e, %.3e (eps = 1e-3, 2.5e-4)\n",
+        T, first_err[0], first_err[1], exact_err[0], exact_err[1]);
     EXPECT_LT(first_err[0], 2e-4);
-    EXPECT_LT(first_err[1], first_err[0] / 6);  // O(eps^2): 16 up to Brent's 1e-8 resolution
+    EXPECT_LT(first_err[1], first_err[0] / 6);    // O(eps^2): 16 up to Brent's 1e-8 resolution
     EXPECT_GT(exact_err[0] / exact_err[1], 3.0);  // O(eps): 4
     EXPECT_LT(exact_err[0] / exact_err[1], 5.5);
   }
@@ -111,7 +113,9 @@ TEST(SeedSection35a, CostIndependentOfTau0AtWholeRevolutionsToFirstOrder) {
   };
   for (double T : {2 * pi, 4 * pi}) {
     const double a = spread(T, 0.02), b = spread(T, 0.01);
-    std::printf("[ measured ] T = %.4f: relative spread of J over tau0 %.3e, %.3e (eps 0.02, 0.01)\n", T, a, b);
+    std::printf(
+        "[ measured ] T = %.4f: relative spread of J over tau0 %.3e, %.3e (eps 0.02, 0.01)\n", T, a,
+        b);
     EXPECT_GT(a / b, 3.5);
     EXPECT_LT(a / b, 4.5);
   }
@@ -153,8 +157,10 @@ TEST(SeedSection35b, OptimalDepartureRuleEq354) {
       p.T = T;
       err[k++] = circular_distance(optimal_departure(p).tau0, *departure_rule_opposite(T));
     }
-    std::printf("[ measured ] eq. 3.54, T = %.4f: exact optimum - rule = %.3e, %.3e (lambda = 0.01, 0.005)\n",
-                T, err[0], err[1]);
+    std::printf(
+        "[ measured ] eq. 3.54, T = %.4f: exact optimum - rule = %.3e, %.3e (lambda = 0.01, "
+        "0.005)\n",
+        T, err[0], err[1]);
     EXPECT_LT(err[1], 0.07);
     EXPECT_GT(err[0] / err[1], 1.5);
     EXPECT_LT(err[0] / err[1], 2.5);
@@ -180,7 +186,8 @@ TEST(SeedSection35c, OutOfPlanePeriodPiBreaksAtFirstOrderInEps) {
     return worst;
   };
   const double a = asym(0.02), b = asym(0.01);
-  std::printf("[ measured ] J3(tau0 + pi) vs J3(tau0): max rel. diff %.3e, %.3e (eps 0.02, 0.01)\n", a, b);
+  std::printf("[ measured ] J3(tau0 + pi) vs J3(tau0): max rel. diff %.3e, %.3e (eps 0.02, 0.01)\n",
+              a, b);
   EXPECT_GT(a / b, 1.7);
   EXPECT_LT(a / b, 2.4);
 }

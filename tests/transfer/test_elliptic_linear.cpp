@@ -2,14 +2,13 @@
 // integrated by the LQ engine, against differenced nonlinear two-body motion (orbit::propagate,
 // Lagrange f and g) for a strongly eccentric reference orbit; and the LQ solve on it against a
 // direct transcription.
-#include "primer/transfer/elliptic_linear.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 
 #include "primer/orbit/elements.hpp"
 #include "primer/orbit/propagate.hpp"
+#include "primer/transfer/elliptic_linear.hpp"
 #include "primer/transfer/rotating_frame.hpp"
 #include "support/tolerance.hpp"
 #include "transcription.hpp"
@@ -36,9 +35,9 @@ struct frame {
 
 // Reference orbit mu = 1, l = 1, eccentricity e; O at mean anomaly tau.
 state3 reference(double e, double tau) {
-  return primer::orbit::to_state(
-      primer::orbit::elements3{1.0 / (1.0 - e * e), e, 0.0, 0.0, 0.0, primer::orbit::true_from_mean(tau, e)},
-      1.0);
+  return primer::orbit::to_state(primer::orbit::elements3{1.0 / (1.0 - e * e), e, 0.0, 0.0, 0.0,
+                                                          primer::orbit::true_from_mean(tau, e)},
+                                 1.0);
 }
 
 // The rotating-frame state x (units l, l n) of the inertial state s relative to O, and back.
@@ -79,16 +78,20 @@ TEST(EllipticLinear, TransitionMatrixIsTheLinearisedKeplerFlowForAnyEccentricity
   for (double e : {0.0, 0.3, 0.6, 0.8}) {
     const double tau0 = 5.9, T = 2.2;  // through perigee (tau = 2 pi)
     matrix<6, 6> phi, w;
-    ASSERT_TRUE(detail::integrate_transition(elliptic_linear{e}, tau0, tau0 + T, lq_options{}.integration, phi, w));
+    ASSERT_TRUE(detail::integrate_transition(elliptic_linear{e}, tau0, tau0 + T,
+                                             lq_options{}.integration, phi, w));
     const matrix<6, 6> coarse = differenced_transition(e, tau0, T, 2e-5);
     const matrix<6, 6> fine = differenced_transition(e, tau0, T, 5e-6);
     const double err_coarse = (phi - coarse).norm() / coarse.norm();
     const double err_fine = (phi - fine).norm() / fine.norm();
     matrix<4, 4> p4, w4;
-    detail::integrate_transition(rotating_frame_in_plane{e}, tau0, tau0 + T, lq_options{}.integration, p4, w4);
+    detail::integrate_transition(rotating_frame_in_plane{e}, tau0, tau0 + T,
+                                 lq_options{}.integration, p4, w4);
     const matrix<4, 4> ref4 = fine.topLeftCorner<4, 4>();
-    std::printf("[ measured ] e = %.1f: |Phi_TH - Phi_Kepler| / |Phi| = %.2e, %.2e (delta 2e-5, 5e-6); "
-                "eqs. 3.11: %.2e\n", e, err_coarse, err_fine, (p4 - ref4).norm() / ref4.norm());
+    std::printf(
+        "[ measured ] e = %.1f: |Phi_TH - Phi_Kepler| / |Phi| = %.2e, %.2e (delta 2e-5, 5e-6); "
+        "eqs. 3.11: %.2e\n",
+        e, err_coarse, err_fine, (p4 - ref4).norm() / ref4.norm());
     EXPECT_LT(err_fine, 4e-9) << "e = " << e;
     EXPECT_GT(err_coarse / err_fine, 8.0) << "e = " << e;
   }
@@ -111,7 +114,8 @@ TEST(EllipticLinear, RendezvousAgreesWithADirectTranscription) {
   EXPECT_LT(s.cost_residual, 1e-8);
   const double e40 = primer::test::transcribe_lq(model, pb, 40).cost - s.cost;
   const double e80 = primer::test::transcribe_lq(model, pb, 80).cost - s.cost;
-  std::printf("[ measured ] e = 0.6 rendezvous: J = %.10e, transcription excess %.3e, %.3e\n", s.cost, e40, e80);
+  std::printf("[ measured ] e = 0.6 rendezvous: J = %.10e, transcription excess %.3e, %.3e\n",
+              s.cost, e40, e80);
   EXPECT_GT(e80, 0.0);
   EXPECT_GT(e40 / e80, 3.5);
   EXPECT_LT(e40 / e80, 4.5);

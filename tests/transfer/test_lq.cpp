@@ -1,12 +1,11 @@
 // The linear-quadratic engine (primer/transfer/lq.hpp) against closed forms derived by hand
 // (docs/SEEDS.md, chapter 3: the double integrator) and against a direct transcription.
-#include "primer/transfer/lq.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <random>
 
+#include "primer/transfer/lq.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
 #include "transcription.hpp"
@@ -71,7 +70,8 @@ TEST(LinearQuadratic, DoubleIntegratorMatchesTheClosedForm) {
     const double r1 = x1(0) - x0(0) - x0(1) * T, r2 = x1(1) - x0(1);
     const double j = 6.0 / (T * T * T) * (r1 * r1 - T * r1 * r2 + T * T * r2 * r2 / 3.0);
     EXPECT_TRUE(near(sol.cost, j, 1e-11, 1e-14));
-    const double nu1 = 12.0 * r1 / (T * T * T) - 6.0 * r2 / (T * T), nu2 = -6.0 * r1 / (T * T) + 4.0 * r2 / T;
+    const double nu1 = 12.0 * r1 / (T * T * T) - 6.0 * r2 / (T * T),
+                 nu2 = -6.0 * r1 / (T * T) + 4.0 * r2 / T;
     for (double f : {0.0, 0.3, 0.77, 1.0}) {
       const double t = tau0 + f * T;
       EXPECT_TRUE(near(sol.control(t)(0), nu1 * (tau0 + T - t) + nu2, 1e-9, 1e-10));
@@ -149,7 +149,8 @@ TEST(LinearQuadratic, TimeVaryingSystemAgreesWithADirectTranscriptionFromAbove) 
   const auto t40 = primer::test::transcribe_lq(mathieu{}, pb, 40);
   const auto t80 = primer::test::transcribe_lq(mathieu{}, pb, 80);
   const double e40 = t40.cost - s.cost, e80 = t80.cost - s.cost;
-  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n", s.cost, e40, e80);
+  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n",
+              s.cost, e40, e80);
   EXPECT_GT(e80, 0.0);
   EXPECT_GT(e40, e80);
   // Second order in the cell width: the error ratio is 4 up to higher-order terms.
@@ -167,7 +168,8 @@ TEST(TransitionTable, WindowsAgreeWithDirectIntegration) {
   for (auto [t0, t1] : {std::pair{0.5, 4.5}, std::pair{3.0, 9.7}, std::pair{0.0, 10.0}}) {
     matrix<2, 2> phi, w, phi_d, w_d;
     table.window(t0, t1, phi, w);
-    primer::transfer::detail::integrate_transition(mathieu{}, t0, t1, lq_options{}.integration, phi_d, w_d);
+    primer::transfer::detail::integrate_transition(mathieu{}, t0, t1, lq_options{}.integration,
+                                                   phi_d, w_d);
     EXPECT_LT((phi - phi_d).norm() / phi_d.norm(), 1e-10);
     EXPECT_LT((w - w_d).norm() / w_d.norm(), 1e-10);
     auto pb = fixed_end(t0, t1 - t0, {0.0, 0.2}, {1.0, 0.0});
@@ -183,7 +185,8 @@ TEST(LinearQuadratic, BadInputNamesTheFieldTheRangeAndTheValue) {
   auto pb = fixed_end(0.0, 1.0, {0, 0}, {1, 0});
   auto bad = pb;
   bad.T = 0.0;
-  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }), "lq: 'T' must be > 0, got 0");
+  EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),
+            "lq: 'T' must be > 0, got 0");
   bad = pb;
   bad.T = std::nan("");
   EXPECT_EQ(input_error_message([&] { solve_lq(double_integrator{}, bad); }),

@@ -1,9 +1,7 @@
-// The rotating-frame model of seed 000 chapter 3 (primer/transfer/rotating_frame.hpp): eq. 3.11-3.12
-// against the exact linearisation about a Kepler ellipse, the terminal conditions 3.41-3.42 against
-// the exact geometry of two Kepler ellipses (Appendix IV), and the exact LQ solution against a
-// direct transcription.
-#include "primer/transfer/rotating_frame.hpp"
-
+// The rotating-frame model of seed 000 chapter 3 (primer/transfer/rotating_frame.hpp):
+// eq. 3.11-3.12 against the exact linearisation about a Kepler ellipse, the terminal
+// conditions 3.41-3.42 against the exact geometry of two Kepler ellipses (Appendix IV), and the
+// exact LQ solution against a direct transcription.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +10,7 @@
 
 #include "primer/orbit/elements.hpp"
 #include "primer/orbit/kepler.hpp"
+#include "primer/transfer/rotating_frame.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
 #include "transcription.hpp"
@@ -70,15 +69,18 @@ double terminal_coefficient_error(double eps) {
       p.T = 1.0;
       // lambda = 0, Delta-theta = 0: the eps-only terms of eq. 3.41.
       const matrix<4> base = in_plane_terminal(p).base;
-      worst = std::max(worst, (exact_relative_state(p, 0.0).head<4>() - base).cwiseAbs().maxCoeff());
+      worst =
+          std::max(worst, (exact_relative_state(p, 0.0).head<4>() - base).cwiseAbs().maxCoeff());
       // d/dDelta-theta.
-      const matrix<4> dth = (exact_relative_state(p, h) - exact_relative_state(p, -h)).head<4>() / (2 * h);
+      const matrix<4> dth =
+          (exact_relative_state(p, h) - exact_relative_state(p, -h)).head<4>() / (2 * h);
       worst = std::max(worst, (dth - in_plane_terminal(p).per_delta_theta).cwiseAbs().maxCoeff());
       // d/dlambda (eq. 3.41 is affine in lambda).
       rotating_frame_problem up = p, down = p;
       up.lambda = h;
       down.lambda = -h;
-      const matrix<4> dl = (exact_relative_state(up, 0.0) - exact_relative_state(down, 0.0)).head<4>() / (2 * h);
+      const matrix<4> dl =
+          (exact_relative_state(up, 0.0) - exact_relative_state(down, 0.0)).head<4>() / (2 * h);
       up.lambda = 1.0;
       const matrix<4> seed_dl = in_plane_terminal(up).base - base;
       worst = std::max(worst, (dl - seed_dl).cwiseAbs().maxCoeff());
@@ -87,7 +89,8 @@ double terminal_coefficient_error(double eps) {
       down = p;
       up.alpha = h;
       down.alpha = -h;
-      const matrix<2> da = (exact_relative_state(up, 0.0) - exact_relative_state(down, 0.0)).tail<2>() / (2 * h);
+      const matrix<2> da =
+          (exact_relative_state(up, 0.0) - exact_relative_state(down, 0.0)).tail<2>() / (2 * h);
       up.alpha = 1.0;
       worst = std::max(worst, (da - out_of_plane_terminal(up)).cwiseAbs().maxCoeff());
     }
@@ -101,8 +104,10 @@ double terminal_coefficient_error(double eps) {
 TEST(RotatingFrameTerminal, Eqs341And342AreTheExactGeometryToFirstOrderInEps) {
   const double e1 = terminal_coefficient_error(0.02), e2 = terminal_coefficient_error(0.01),
                e3 = terminal_coefficient_error(0.005);
-  std::printf("[ measured ] eqs. 3.41-3.42 vs exact geometry: max coefficient error %.3e, %.3e, %.3e "
-              "(eps 0.02, 0.01, 0.005)\n", e1, e2, e3);
+  std::printf(
+      "[ measured ] eqs. 3.41-3.42 vs exact geometry: max coefficient error %.3e, %.3e, %.3e "
+      "(eps 0.02, 0.01, 0.005)\n",
+      e1, e2, e3);
   EXPECT_LT(e1, 10.0 * 0.02 * 0.02);
   EXPECT_GT(e1 / e2, 3.5);
   EXPECT_GT(e2 / e3, 3.5);
@@ -120,7 +125,7 @@ TEST(RotatingFrameModel, Eqs311And312AreTheFirstOrderOfTheExactLinearisation) {
       const double tau = 0.4 * s;
       const double th = primer::orbit::true_from_mean(tau, eps);
       const double r = 1.0 / (1.0 + eps * std::cos(th));
-      const double w = 1.0 / (r * r * n);                          // h / (r^2 n), h = 1
+      const double w = 1.0 / (r * r * n);                                 // h / (r^2 n), h = 1
       const double wd = -2.0 * eps * std::sin(th) / (r * r * r * n * n);  // -2 h r' / (r^3 n^2)
       const double k = 1.0 / (r * r * r * n * n);
       matrix<4, 4> ex;
@@ -131,7 +136,10 @@ TEST(RotatingFrameModel, Eqs311And312AreTheFirstOrderOfTheExactLinearisation) {
     return err;
   };
   const double e1 = worst(0.02), e2 = worst(0.01);
-  std::printf("[ measured ] eqs. 3.11-3.12 vs exact linearisation: max |A - A_exact| %.3e, %.3e (eps 0.02, 0.01)\n", e1, e2);
+  std::printf(
+      "[ measured ] eqs. 3.11-3.12 vs exact linearisation: max |A - A_exact| %.3e, %.3e (eps 0.02, "
+      "0.01)\n",
+      e1, e2);
   EXPECT_LT(e1, 40.0 * 0.02 * 0.02);
   EXPECT_GT(e1 / e2, 3.5);
   EXPECT_LT(e1 / e2, 4.5);
@@ -168,7 +176,8 @@ TEST(RotatingFrame, ExactSolutionAgreesWithADirectTranscription) {
                      primer::test::transcribe_lq(mo, pout, 40).cost - sol.cost;
   const auto t80 = primer::test::transcribe_lq(mi, pin, 80);
   const double e80 = t80.cost + primer::test::transcribe_lq(mo, pout, 80).cost - sol.cost;
-  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n", sol.cost, e40, e80);
+  std::printf("[ measured ] J = %.12e, transcription excess %.3e (40 cells), %.3e (80 cells)\n",
+              sol.cost, e40, e80);
   EXPECT_GT(e80, 0.0);
   EXPECT_GT(e40 / e80, 3.5);  // h^2
   EXPECT_LT(e40 / e80, 4.5);
@@ -188,7 +197,8 @@ TEST(RotatingFrame, BadInputNamesTheFieldTheRangeAndTheValue) {
             "rotating_frame: 'E' must be >= 0 with eps * E < 1 (eps = 0.5), got 2.5");
   p.E = 1.0;
   p.T = -1.0;
-  EXPECT_EQ(input_error_message([&] { solve_rotating_frame(p); }), "rotating_frame: 'T' must be > 0, got -1");
+  EXPECT_EQ(input_error_message([&] { solve_rotating_frame(p); }),
+            "rotating_frame: 'T' must be > 0, got -1");
   p.T = 1.0;
   p.lambda = std::nan("");
   EXPECT_EQ(input_error_message([&] { solve_rotating_frame(p); }),

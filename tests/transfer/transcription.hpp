@@ -40,7 +40,8 @@ transcription_result transcribe_lq(const Model& model,
     Eigen::Map<Eigen::Matrix<double, s, s>>(z0.data()).setIdentity();
     const double t0 = pb.tau0 + k * h;
     const auto out = ode::integrate<dim>(rhs, t0, z0, t0 + h, o);
-    const Eigen::Matrix<double, s, s> z = Eigen::Map<const Eigen::Matrix<double, s, s>>(out.x.data());
+    const Eigen::Matrix<double, s, s> z =
+        Eigen::Map<const Eigen::Matrix<double, s, s>>(out.x.data());
     const Eigen::Matrix<double, n, n> phi = z.template topLeftCorner<n, n>();
     mu = (phi * mu).eval();
     mu.middleCols(m * k, m) = z.template topRightCorner<n, m>();

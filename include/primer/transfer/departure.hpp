@@ -28,7 +28,7 @@ struct periodic_search_options {
 struct periodic_minimum {
   double argument = 0.0;  // in [0, period)
   double value = 0.0;
-  int local_minima = 0;   // local minima of the cyclic scan, each refined by Brent
+  int local_minima = 0;  // local minima of the cyclic scan, each refined by Brent
   int evaluations = 0;
   bool flat = false;
   std::vector<double> candidates;  // the refined local minima (arguments)
@@ -41,11 +41,11 @@ periodic_minimum minimise_periodic(const std::function<double(double)>& f, doubl
 
 struct departure_result {
   solve::summary summary;
-  double tau0 = 0.0;   // optimal departure in [0, 2 pi)
-  double cost = 0.0;   // J at tau0
+  double tau0 = 0.0;  // optimal departure in [0, 2 pi)
+  double cost = 0.0;  // J at tau0
   int local_minima = 0;
   int evaluations = 0;
-  bool flat = false;   // J independent of tau0 to the flat tolerance
+  bool flat = false;                 // J independent of tau0 to the flat tolerance
   rotating_frame_solution solution;  // the full solution at tau0
 };
 

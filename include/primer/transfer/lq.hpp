@@ -33,7 +33,6 @@
 // `transition(double t, double s) -> Matrix<n, n>` (Phi(t, s)).
 #include <Eigen/Dense>
 #include <boost/math/quadrature/gauss.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <concepts>
@@ -67,9 +66,9 @@ concept closed_form_transition = linear_model<M> && requires(const M& m, double 
 // Terminal conditions and data of one LQ problem.
 template <int N>
 struct lq_problem {
-  double tau0 = 0.0;  // initial time
-  double T = 1.0;     // duration, > 0; tauf = tau0 + T
-  matrix<N> x0 = matrix<N>::Zero();  // x(tau0)
+  double tau0 = 0.0;                           // initial time
+  double T = 1.0;                              // duration, > 0; tauf = tau0 + T
+  matrix<N> x0 = matrix<N>::Zero();            // x(tau0)
   Eigen::Matrix<double, Eigen::Dynamic, N> c;  // k x n terminal rows, 1 <= k <= n
   Eigen::VectorXd d;                           // k right-hand sides
   Eigen::MatrixXd dq;  // k x r coefficients of the free parameters q (r = 0: none), r <= k
@@ -124,12 +123,12 @@ template <int N>
 struct lq_core {
   matrix<N, N> phi = matrix<N, N>::Identity();
   matrix<N, N> gramian = matrix<N, N>::Zero();
-  Eigen::VectorXd nu;   // terminal multipliers, p(tauf) = C^T nu
-  Eigen::VectorXd q;    // free parameters
-  double cost = 0.0;    // J = nu^T G nu / 2
-  double condition = 1.0;  // condition number of the reduced Gramian N^T G N
-  int rank = 0;            // its numerical rank
-  int reduced_size = 0;    // k - r
+  Eigen::VectorXd nu;               // terminal multipliers, p(tauf) = C^T nu
+  Eigen::VectorXd q;                // free parameters
+  double cost = 0.0;                // J = nu^T G nu / 2
+  double condition = 1.0;           // condition number of the reduced Gramian N^T G N
+  int rank = 0;                     // its numerical rank
+  int reduced_size = 0;             // k - r
   double projected_residual = 0.0;  // relative |N^T (G nu - r0)|, > 0 when unreachable
   solve::status status = solve::status::optimal;
   std::string reason;
@@ -139,23 +138,25 @@ struct lq_core {
 template <int N, int M>
 struct lq_solution {
   solve::summary summary;
-  double cost = 0.0;             // J
-  Eigen::VectorXd q;             // free parameters (e.g. Delta-theta)
-  Eigen::VectorXd nu;            // terminal multipliers
-  matrix<N> p_initial = matrix<N>::Zero();  // p(tau0)
-  matrix<N> p_final = matrix<N>::Zero();    // p(tauf) = C^T nu
+  double cost = 0.0;                            // J
+  Eigen::VectorXd q;                            // free parameters (e.g. Delta-theta)
+  Eigen::VectorXd nu;                           // terminal multipliers
+  matrix<N> p_initial = matrix<N>::Zero();      // p(tau0)
+  matrix<N> p_final = matrix<N>::Zero();        // p(tauf) = C^T nu
   matrix<N, N> phi = matrix<N, N>::Identity();  // Phi(tauf, tau0)
   matrix<N, N> gramian = matrix<N, N>::Zero();  // W(tauf)
-  double gramian_condition = 1.0;     // condition number of the reduced Gramian
-  int gramian_rank = 0;               // its numerical rank (of k - r)
-  double terminal_residual = 0.0;     // |C x(tauf) - d - D q| of the propagated solution
+  double gramian_condition = 1.0;               // condition number of the reduced Gramian
+  int gramian_rank = 0;                         // its numerical rank (of k - r)
+  double terminal_residual = 0.0;               // |C x(tauf) - d - D q| of the propagated solution
   double transversality_residual = 0.0;  // |D^T nu| / |nu| with nu from the propagated p(tauf)
-  double cost_residual = 0.0;         // |J_quadrature - J| / max(J, tiny)
+  double cost_residual = 0.0;            // |J_quadrature - J| / max(J, tiny)
   double tau0 = 0.0, tauf = 0.0;
 
   // The optimal control, state and costate at tau in [tau0, tauf] (clamped); they need
   // lq_options::verify (the propagated Hamiltonian system), else throw std::logic_error.
-  [[nodiscard]] matrix<M> control(double tau) const { return m_input(tau).transpose() * costate(tau); }
+  [[nodiscard]] matrix<M> control(double tau) const {
+    return m_input(tau).transpose() * costate(tau);
+  }
   [[nodiscard]] matrix<N> state(double tau) const { return path(tau).template head<N>(); }
   [[nodiscard]] matrix<N> costate(double tau) const { return path(tau).template segment<N>(N); }
 
@@ -319,10 +320,10 @@ void solve_from_transition(const lq_problem<N>& pb, const lq_options& opt, const
 
 // Phi and W of every window [tau0, tauf] inside a span [tau_a, tau_b], from one integration of
 //     Psi = Phi(tau_a, tau):  Psi' = -Psi A, Psi(tau_a) = I;   K' = Psi B B^T Psi^T, K(tau_a) = 0,
-// as Phi(tauf, tau0) = Psi(tauf)^{-1} Psi(tau0), W = Psi(tauf)^{-1} (K(tauf) - K(tau0)) Psi(tauf)^{-T},
-// evaluated on the dense output: for searches over tau0 (the optimal departure), where it
-// replaces an integration per trial by two dense evaluations. The difference K(tauf) - K(tau0)
-// costs digits when the window is short against the span (K grows like tau^3 for Hill's
+// as Phi(tauf, tau0) = Psi(tauf)^{-1} Psi(tau0), W = Psi(tauf)^{-1} (K(tauf) - K(tau0))
+// Psi(tauf)^{-T}, evaluated on the dense output: for searches over tau0 (the optimal departure),
+// where it replaces an integration per trial by two dense evaluations. The difference K(tauf) -
+// K(tau0) costs digits when the window is short against the span (K grows like tau^3 for Hill's
 // equations): J to about 1e-9 relative for T = 0.5 in a span of 6 pi, against 1e-13 direct.
 template <linear_model Model>
 class transition_table {
@@ -333,7 +334,8 @@ class transition_table {
   transition_table(const Model& model, double tau_a, double tau_b, const ode::options& opt) {
     require_finite("transition_table", "tau_a", tau_a);
     require_finite("transition_table", "tau_b", tau_b);
-    if (!(tau_b > tau_a)) throw_input_error("transition_table", "tau_b", "> tau_a = " + format_number(tau_a), tau_b);
+    if (!(tau_b > tau_a))
+      throw_input_error("transition_table", "tau_b", "> tau_a = " + format_number(tau_a), tau_b);
     auto rhs = [model](double t, const matrix<dim>& y, matrix<dim>& dy) {
       const matrix<n, n> a = model.a(t);
       const matrix<n, Model::control_dim> b = model.b(t);
@@ -364,7 +366,7 @@ class transition_table {
     phi = lu.solve(Eigen::Map<const matrix<n, n>>(y0.data()));
     const matrix<n, n> dk = Eigen::Map<const matrix<n, n>>(y1.data() + n * n) -
                             Eigen::Map<const matrix<n, n>>(y0.data() + n * n);
-    const matrix<n, n> left = lu.solve(dk);            // Psi(tauf)^{-1} dK
+    const matrix<n, n> left = lu.solve(dk);                // Psi(tauf)^{-1} dK
     const matrix<n, n> full = lu.solve(left.transpose());  // Psi^{-1} (Psi^{-1} dK)^T = W^T
     w = 0.5 * (full + full.transpose());
   }

@@ -18,8 +18,8 @@
 // intersection (true anomaly phi2 on the target) it lies on the +k side, as in eq. IV.1.
 // Boundary conditions: x(tau0) = 0 (eq. 3.40); at tauf = tau0 + T the vehicle is on the target
 // orbit at the free angle Delta-theta ahead of O (eq. 3.41, in-plane) and eq. 3.42 (out-of-plane),
-// both first order in eps and in lambda, alpha, Delta-theta (derivation in docs/SEEDS.md, chapter 3).
-// Delta-theta is the free parameter of the LQ engine; its transversality condition is eq. 3.43.
+// both first order in eps and in lambda, alpha, Delta-theta (derivation in docs/SEEDS.md, chapter
+// 3). Delta-theta is the free parameter of the LQ engine; its transversality condition is eq. 3.43.
 #include <cmath>
 
 #include "primer/transfer/lq.hpp"
@@ -35,9 +35,9 @@ struct rotating_frame_in_plane {
   [[nodiscard]] matrix<4, 4> a(double tau) const {
     const double c = eps * std::cos(tau), s = eps * std::sin(tau);
     matrix<4, 4> m;
-    m << 0.0, 1.0, 0.0, 0.0,                   //
-        c, 0.0, 2.0 * s, -2.0 - 4.0 * c,       //
-        0.0, 0.0, 0.0, 1.0,                    //
+    m << 0.0, 1.0, 0.0, 0.0,              //
+        c, 0.0, 2.0 * s, -2.0 - 4.0 * c,  //
+        0.0, 0.0, 0.0, 1.0,               //
         -2.0 * s, 2.0 + 4.0 * c, 3.0 + 10.0 * c, 0.0;
     return m;
   }
@@ -72,7 +72,7 @@ struct rotating_frame_problem {
   double alpha = 0.0;   // inclination of the target plane to the initial one
   double phi1 = 0.0;    // true anomaly (initial orbit) of the line of intersection
   double T = 3.141592653589793;  // transfer time in tau, > 0
-  double tau0 = 0.0;    // departure: mean anomaly of O, tau = 0 at the initial perigee
+  double tau0 = 0.0;             // departure: mean anomaly of O, tau = 0 at the initial perigee
 
   // Throws primer::input_error naming the field, its allowed range and the value.
   void validate() const;
@@ -93,11 +93,11 @@ lq_problem<4> in_plane_lq_problem(const rotating_frame_problem& pb);
 lq_problem<2> out_of_plane_lq_problem(const rotating_frame_problem& pb);
 
 struct rotating_frame_solution {
-  solve::summary summary;      // the worse of the two parts; residual_norm combines them
-  double cost = 0.0;           // J = J_in + J_out (eq. 3.20)
-  double cost_in_plane = 0.0;  // from u1, u2
+  solve::summary summary;          // the worse of the two parts; residual_norm combines them
+  double cost = 0.0;               // J = J_in + J_out (eq. 3.20)
+  double cost_in_plane = 0.0;      // from u1, u2
   double cost_out_of_plane = 0.0;  // J3 (eq. 3.55), from u3
-  double delta_theta = 0.0;    // arrival angle ahead of O, from eq. 3.43
+  double delta_theta = 0.0;        // arrival angle ahead of O, from eq. 3.43
   lq_solution<4, 2> in_plane;
   lq_solution<2, 1> out_of_plane;
 
