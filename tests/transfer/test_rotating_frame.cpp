@@ -185,6 +185,32 @@ TEST(RotatingFrame, ExactSolutionAgreesWithADirectTranscription) {
   EXPECT_TRUE(near(t80.q(0), sol.delta_theta, 1e-2));
 }
 
+// Regression: a 16-revolution transfer has a reduced Gramian of condition 5e10; the rounding of
+// the projected equations (1.8e-7 relative) was judged "not reachable" although the Gramian has
+// full rank. It is solvable, but only to about 1e-5 (J moves by 1e-5 relative between
+// integration tolerances 1e-12 and 1e-14, the check propagation misses by 2e-5): reported as
+// not_converged with the reason, and J close to the tighter solve.
+TEST(RotatingFrame, LongTransferWithAnIllConditionedGramianIsNotCalledUnreachable) {
+  rotating_frame_problem p;
+  p.eps = 0.1;
+  p.lambda = 0.1;
+  p.alpha = 0.05;
+  p.T = 100.0;
+  p.tau0 = 0.3;
+  const auto s = solve_rotating_frame(p);
+  EXPECT_EQ(s.summary.status, primer::solve::status::not_converged) << s.summary.reason;
+  EXPECT_NE(s.summary.reason.find("ill-conditioned"), std::string::npos) << s.summary.reason;
+  EXPECT_GT(s.in_plane.gramian_condition, 1e9);
+  EXPECT_EQ(s.in_plane.gramian_rank, 3);
+  lq_options tight;
+  tight.integration.rtol = 1e-14;
+  tight.integration.atol = 1e-15;
+  EXPECT_TRUE(near(s.cost, rotating_frame_cost(p, tight), 1e-4));
+  // Ten revolutions fewer, the same problem is well within the tolerance.
+  p.T = 30.0;
+  EXPECT_EQ(solve_rotating_frame(p).summary.status, primer::solve::status::optimal);
+}
+
 TEST(RotatingFrame, BadInputNamesTheFieldTheRangeAndTheValue) {
   using primer::test::input_error_message;
   rotating_frame_problem p;

@@ -110,8 +110,13 @@ struct lq_options {
   // An eigenvalue of the reduced Gramian below this times the largest counts as zero: the
   // problem has uncontrollable directions (or a free parameter that does not enter).
   double rank_tolerance = 1e-11;
-  // Beyond this relative mismatch of the projected equations the target counts as unreachable.
+  // With a rank-deficient reduced Gramian, beyond this relative mismatch of the projected
+  // equations the target counts as unreachable.
   double reachability_tolerance = 1e-8;
+  // The check propagation's terminal miss, relative to that of the uncontrolled motion
+  // |d - C Phi x0|, beyond which the solution is reported not_converged (ill-conditioned: the
+  // rounding of the Gramian's solve, amplified by its condition number, shows in the miss).
+  double residual_tolerance = 1e-7;
   // Closed-form models: Gauss-Legendre panels of 20 nodes per unit of tau for W.
   double quadrature_panels_per_unit = 1.0;
   // Propagate the Hamiltonian system to check the solution (and to give x(tau), p(tau)).
@@ -285,7 +290,9 @@ void solve_terminal(const lq_problem<N>& pb, const lq_options& opt, lq_core<N>& 
     core.q = rr.template triangularView<Eigen::Upper>().solve(q1.transpose() * (g * core.nu - r0));
   }
   core.cost = 0.5 * core.nu.dot(g * core.nu);
-  if (core.projected_residual > opt.reachability_tolerance) {
+  // Only a rank-deficient Gramian can leave the target out of reach; at full rank the projected
+  // miss is rounding amplified by the condition number and is reported, not judged.
+  if (core.rank < k - r && core.projected_residual > opt.reachability_tolerance) {
     core.status = solve::status::infeasible;
     core.reason = "the target is not reachable: the reduced controllability Gramian has rank " +
                   std::to_string(core.rank) + " of " + std::to_string(k - r) +
@@ -476,6 +483,14 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
   }
   const double jq = out.x(2 * n);
   sol.cost_residual = std::abs(jq - core.cost) / std::max(core.cost, 1e-300);
+  const double miss_scale = (pb.d - pb.c * (core.phi * pb.x0)).norm();
+  if (sol.terminal_residual > opt.residual_tolerance * miss_scale) {
+    sol.summary.status = solve::status::not_converged;
+    sol.summary.reason = "ill-conditioned: the reduced Gramian has condition number " +
+                         format_number(core.condition) + " and the propagated solution misses " +
+                         "the target by " + format_number(sol.terminal_residual) + " (relative " +
+                         format_number(sol.terminal_residual / miss_scale) + ")";
+  }
   return finish();
 }
 
