@@ -5,6 +5,8 @@
 #include "primer/attitude/problem_file.hpp"
 #include "primer/error.hpp"
 #include "primer/thrust/max_radius.hpp"
+#include "primer/transfer/closed_forms.hpp"
+#include "primer/transfer/departure.hpp"
 #include "primer/version.hpp"
 
 namespace primer {
@@ -52,6 +54,43 @@ std::vector<demo_section> run_demo() {
                         solve::to_string(s.summary.status), r, res, drift, sw});
   }
   out.push_back(std::move(lt));
+
+  demo_section pl{"Power-limited transfers (seed 000, chapter 3): exact linear theory",
+                  "Minimum J = 1/2 int |u|^2 between neighbouring coplanar ellipses with aligned apse lines "
+                  "(section 3.5a: lambda = 0.1, eccentricity eps, E = 1, psi = 0), eqs. 3.11-3.12 with the "
+                  "terminal conditions 3.40-3.42 solved exactly by the LQ engine (transition matrix and "
+                  "Gramian), the departure tau0 the global minimum over [0, 2 pi), beside the seed's rule "
+                  "eq. 3.50 and the circle-to-circle closed form eq. 3.75.",
+                  {{"eps", "T", "status", "J_opt (exact)", "tau0_opt (exact)", "tau0 (eq. 3.50)", "J at eq. 3.50",
+                    "J0 (eq. 3.75)", "local minima"}}};
+  const double pi = 3.141592653589793;
+  for (double eps : {0.01, 0.2}) {
+    for (double T : {pi, 3 * pi}) {
+      transfer::rotating_frame_problem pb;
+      pb.eps = eps;
+      pb.lambda = 0.1;
+      pb.T = T;
+      const auto best = transfer::optimal_departure(pb);
+      const auto rule = transfer::departure_rule_aligned(T);
+      char b[8][40];
+      std::snprintf(b[0], sizeof b[0], "%.2f", eps);
+      std::snprintf(b[1], sizeof b[1], "%.4f", T);
+      std::snprintf(b[2], sizeof b[2], "%.8e", best.cost);
+      std::snprintf(b[3], sizeof b[3], "%.4f", best.tau0);
+      std::snprintf(b[4], sizeof b[4], "%s", rule ? std::to_string(*rule).c_str() : "-");
+      double j_rule = 0.0;
+      if (rule) {
+        pb.tau0 = *rule;
+        j_rule = transfer::rotating_frame_cost(pb);
+      }
+      std::snprintf(b[5], sizeof b[5], "%.8e", j_rule);
+      std::snprintf(b[6], sizeof b[6], "%.8e", transfer::circle_in_plane_cost(0.1, T));
+      std::snprintf(b[7], sizeof b[7], "%d", best.local_minima);
+      pl.table.push_back({b[0], b[1], solve::to_string(best.summary.status), b[2], b[3], b[4], rule ? b[5] : "-",
+                          b[6], b[7]});
+    }
+  }
+  out.push_back(std::move(pl));
   return out;
 }
 

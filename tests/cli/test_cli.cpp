@@ -105,6 +105,7 @@ TEST(Cli, DemoWritesTheReport) {
   EXPECT_NE(r.out.find("pitch, time-optimal"), std::string::npos);
   // The limited-thrust section: Bryson and Ho's maximum radius to the published digits.
   EXPECT_NE(r.out.find("1.525277"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Power-limited transfers"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "report.md"));
   fs::remove_all(dir);
 }
