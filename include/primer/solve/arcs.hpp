@@ -346,17 +346,37 @@ costate_arcs<Model::n, Model::m> arcs_from_costate(const Model& model, const dma
   return out;
 }
 
-// The Lagrange dual g(p0) of the fixed-T problem (see shoot_costate): a lower bound on the cost of
-// every admissible control that reaches the origin at T, equal to the optimal cost at the optimum.
+// The control built from p0 by arcs_from_costate, its final state F = x(T; p0), the Lagrange dual
+// g(p0) of the fixed-T problem (see shoot_costate) and the dual's gradient -Phi(T)^{-1} F.
+template <int N, int M>
+struct dual_point {
+  costate_arcs<N, M> arcs;
+  dmat<N> F = dmat<N>::Zero();
+  dmat<N> grad = dmat<N>::Zero();
+  double g = 0.0;
+};
+
+template <class Model>
+dual_point<Model::n, Model::m> evaluate_dual(const Model& model, const dmat<Model::n>& x0, double T,
+                                             const std::array<pmp::scalar_law, Model::m>& laws,
+                                             const dmat<Model::n>& p0, int samples) {
+  dual_point<Model::n, Model::m> pt;
+  pt.arcs = arcs_from_costate(model, p0, T, laws, samples);
+  pt.F = flow_arcs(model, x0, pt.arcs.u, pt.arcs.tau);
+  pt.grad = -linear_flow(model, -T, pt.F);
+  double cost = 0.0;
+  for (std::size_t j = 0; j < pt.arcs.u.size(); ++j)
+    for (int i = 0; i < Model::m; ++i) cost += pt.arcs.tau[j] * laws[i].cost(pt.arcs.u[j](i));
+  pt.g = cost + p0.dot(pt.grad);
+  return pt;
+}
+
+// The Lagrange dual g(p0): a lower bound on the cost of every admissible control that reaches the
+// origin at T, equal to the optimal cost at the optimum.
 template <class Model>
 double costate_dual(const Model& model, const dmat<Model::n>& x0, double T,
                     const std::array<pmp::scalar_law, Model::m>& laws, const dmat<Model::n>& p0, int samples = 32) {
-  const auto arcs = arcs_from_costate(model, p0, T, laws, samples);
-  const dmat<Model::n> xT = flow_arcs(model, x0, arcs.u, arcs.tau);
-  double cost = 0.0;
-  for (std::size_t j = 0; j < arcs.u.size(); ++j)
-    for (int i = 0; i < Model::m; ++i) cost += arcs.tau[j] * laws[i].cost(arcs.u[j](i));
-  return cost - p0.dot(linear_flow(model, -T, xT));
+  return evaluate_dual(model, x0, T, laws, p0, samples).g;
 }
 
 struct costate_shooting_result {
@@ -383,23 +403,13 @@ costate_shooting_result shoot_costate(const Model& model, const dmat<Model::n>& 
   constexpr int n = Model::n, m = Model::m;
   using matrix = Eigen::Matrix<double, n, n>;
   costate_shooting_result res;
-  struct point {
-    dmat<n> F;     // x(T)
-    dmat<n> grad;  // -Phi(T)^{-1} x(T)
-    double g = 0.0;
-  };
+  using point = dual_point<n, m>;
   auto evaluate = [&](const dmat<n>& p, point& pt, matrix* J, matrix* hess) {
-    const auto arcs = arcs_from_costate(model, p, T, laws, samples);
-    pt.F = flow_arcs(model, x0, arcs.u, arcs.tau);
-    pt.grad = -linear_flow(model, -T, pt.F);
-    double cost = 0.0;
-    for (std::size_t j = 0; j < arcs.u.size(); ++j)
-      for (int i = 0; i < m; ++i) cost += arcs.tau[j] * laws[i].cost(arcs.u[j](i));
-    pt.g = cost + p.dot(pt.grad);
+    pt = evaluate_dual(model, x0, T, laws, p, samples);
     if (!J) return;
     J->setZero();
     hess->setZero();
-    for (const auto& s : arcs.switches) {
+    for (const auto& s : pt.arcs.switches) {
       const dmat<n> kick = model.input() * s.jump;
       *J += linear_flow(model, T - s.t, kick) * s.dt_dp0.transpose();
       *hess -= linear_flow(model, -s.t, kick) * s.dt_dp0.transpose();
@@ -444,6 +454,66 @@ costate_shooting_result shoot_costate(const Model& model, const dmat<Model::n>& 
   // Near a tangency (a short arc, sigma' small at its ends) rounding stalls the iteration a little
   // above the target; a miss within 100 times the target still counts.
   res.converged = res.miss <= 100 * tolerance * scale;
+  return res;
+}
+
+// Quasi-Newton ascent of the concave dual g(p0) of shoot_costate, for starts far from the optimum.
+// There the Hessian of g is a poor model: a switching function nearly tangent to a boundary of its
+// law (a short burn being born or dying) makes it huge, a channel with no switch makes it vanish,
+// and the Newton and Levenberg-Marquardt steps of shoot_costate crawl. g itself is concave and
+// continuously differentiable (the switch times move continuously with p0), so BFGS (Nocedal and
+// Wright, Numerical Optimization, 2nd ed., alg. 6.1) on -g with a line search that brackets and
+// bisects the root of the directional derivative phi'(lambda) = grad g(p0 + lambda d) . d,
+// non-increasing by concavity, until the strong Wolfe conditions hold (eqs. 3.7, c1 = 1e-4,
+// c2 = 0.1). Stops once |x(T)| <= target, for shoot_costate to finish; p0 is modified in place.
+template <class Model>
+costate_shooting_result maximise_costate_dual(const Model& model, const dmat<Model::n>& x0, double T,
+                                              const std::array<pmp::scalar_law, Model::m>& laws, dmat<Model::n>& p0,
+                                              double target, int samples = 32, int max_iterations = 200) {
+  constexpr int n = Model::n, m = Model::m;
+  using matrix = Eigen::Matrix<double, n, n>;
+  costate_shooting_result res;
+  dual_point<n, m> cur = evaluate_dual(model, x0, T, laws, p0, samples), trial;
+  matrix Hinv = matrix::Identity();  // inverse Hessian model of -g; scaled after the first step (eq. 6.20)
+  bool scaled = false;
+  for (res.iterations = 0; res.iterations < max_iterations; ++res.iterations) {
+    if (cur.F.norm() <= target) break;
+    dmat<n> d = Hinv * cur.grad;
+    double slope0 = cur.grad.dot(d);
+    if (!(slope0 > 0.0)) {  // the model lost positive definiteness to rounding: restart on the gradient
+      Hinv.setIdentity();
+      d = cur.grad;
+      slope0 = d.squaredNorm();
+    }
+    if (!(slope0 > 0.0)) break;
+    double lo = 0.0, hi = 0.0, lambda = 1.0;
+    bool wolfe = false;
+    for (int k = 0; k < 60 && !wolfe; ++k) {
+      trial = evaluate_dual(model, x0, T, laws, dmat<n>(p0 + lambda * d), samples);
+      const double slope = trial.grad.dot(d);
+      const bool sufficient = trial.g >= cur.g + 1e-4 * lambda * slope0;
+      wolfe = sufficient && std::abs(slope) <= 0.1 * slope0;
+      if (wolfe) break;
+      if (sufficient && slope > 0.0) lo = lambda;
+      else hi = lambda;
+      lambda = hi > 0.0 ? 0.5 * (lo + hi) : 2.0 * lambda;
+    }
+    if (!wolfe && !(trial.g > cur.g)) break;
+    const dmat<n> step = lambda * d, y = cur.grad - trial.grad;  // y: the change of grad(-g)
+    const double sy = step.dot(y);
+    if (sy > 0.0) {  // eq. (6.17)
+      if (!scaled) Hinv = (sy / y.squaredNorm()) * matrix::Identity();
+      scaled = true;
+      const double rho = 1.0 / sy;
+      const matrix V = matrix::Identity() - rho * y * step.transpose();
+      Hinv = (V.transpose() * Hinv * V + rho * step * step.transpose()).eval();
+    }
+    p0 += step;
+    cur = trial;
+  }
+  res.miss = cur.F.norm();
+  res.dual = cur.g;
+  res.converged = res.miss <= target;
   return res;
 }
 
