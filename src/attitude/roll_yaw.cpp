@@ -293,16 +293,27 @@ std::vector<jets_arc> arcs_of_costate(const roll_yaw_jets& model, const Eigen::V
 }
 
 // Certifies the fuel-optimal arcs of p0 for x0: the switching conditions and the maximum condition
-// with this p0 (the terminal miss and the duality gap are checked by the caller).
+// with this p0 (the terminal miss and the duality gap are checked by the caller). Near a tangency
+// (a short burn whose switching function barely crosses its boundary, |sigma'| ~ 1e-5 at its
+// ends) a rounding of sigma moves the switch by 1e-16 / |sigma'|, so x(T; p0) cannot get below
+// about 1e-11 however accurate p0 is. The durations of the arcs are then finished by switching-time
+// Newton on the exact flow (solve_durations, sum = T): the arcs keep their sequence, the switches
+// move by about the miss, and the certificate below is taken with p0 on the finished arcs.
 bool certify_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, const Eigen::Vector4d& p0, double T,
                   roll_yaw_solution& out) {
   const auto arcs = compress(arcs_of_costate(model, p0, T));
   const auto u = controls_of(arcs);
-  const auto tau = durations_of(arcs);
+  auto tau = durations_of(arcs);
+  const double miss = solve::flow_arcs(model, x0, u, tau).norm();
+  if (miss > 1e-14 * (1.0 + x0.norm())) {
+    const auto finished = solve::solve_durations(model, x0, u, tau, T);
+    if (finished.miss < miss) tau = finished.durations;
+  }
   const auto cert = solve::certify_arcs(model, x0, u, tau, on_off, 0.0, false, 24, p0);
   const double tol = 1e-10 * std::max(1.0, p0.norm());
   if (!cert.determined || cert.max_condition_violation > tol || cert.switching_residual > tol) return false;
   out.arcs = arcs;
+  for (std::size_t j = 0; j < arcs.size(); ++j) out.arcs[j].duration = tau[j];
   out.costate0 = cert.p0;
   out.summary.hamiltonian_drift = cert.hamiltonian_drift;
   out.summary.max_condition_violation = cert.max_condition_violation;
@@ -335,7 +346,7 @@ Eigen::Vector4d singular_costate(const Eigen::Vector4d& x0, double c) {
 // unknowns: starts and the split of d_i; in the short-burn limit a channel's moment lies in
 // d_i conv{k(t)}, a circular segment, or the disc once c T >= 2 pi, every point of which is a
 // combination of two points of the arc). Gauss-Newton with minimum-norm steps on the exact
-// relation, from a few starts; the result is then checked by the exact flow of the arcs and the
+// relation, from a few starts (chord_burns builds the two-burn one); the result is then checked by the exact flow of the arcs and the
 // maximum-principle certificate with the singular costate.
 struct burn_plan {
   Eigen::Vector2d s, d;  // sign and total burn length per channel
@@ -419,6 +430,73 @@ bool solve_burns(double c, const cplx& z0, const burn_plan& plan, double T, bool
   return std::abs(r) <= 1e-13 * scale;
 }
 
+// A start for two burns per channel from the short-burn limit, where a burn of length e at t has
+// the moment e k(t) and k(t) runs on the circle |k - i / c| = 1 / c. The normalised moments
+// q_i = m_i / d_i (m_i = int v_i k) must satisfy s1 d1 q1 + i s2 d2 q2 = z0 (so q2 = a + b q1) and
+// lie in S = conv{k(t), 0 <= t <= T}: the disc cut by the base chord from k(0) = 0 to k(T) (the
+// whole disc once c T >= 2 pi). From the q_i nearest (least squares) to kbar = kappa(T) / T, the
+// moment of a thrust spread evenly over [0, T], cyclic projections onto the disc and the half
+// plane, for q1 and (through the similarity q2 = a + b q1) for q2, each shrunk by a margin, reach
+// a point of the intersection when it is not empty. Each q_i is then a point of the chord through
+// it parallel to the base chord (for c T >= 2 pi the chord with q_i its midpoint): two burns at
+// the chord's ends, their lengths in the ratio that makes q_i. Newton then corrects for the
+// finite burn lengths. false when no q_i inside S is found.
+bool chord_burns(double c, const cplx& z0, const burn_plan& plan, double T, Eigen::Matrix<double, 6, 1>& th) {
+  if (!(c * T > 1e-3)) return false;
+  const double R = 1.0 / c;
+  const cplx centre(0.0, R), kbar = kappa(c, T) / T, base = kernel(c, T);
+  const bool segment = c * T < 2 * M_PI && std::abs(base) > 1e-12 * R;
+  // Unit normal of the base chord towards the arc.
+  cplx normal = segment ? cplx(0.0, 1.0) * base / std::abs(base) : cplx(0.0, 1.0);
+  if ((std::conj(normal) * kernel(c, 0.5 * T)).real() < 0.0) normal = -normal;
+  // Keeps the q_i off the boundary, by 1 % of the radius or of the segment's height (sagitta).
+  const double margin = 0.01 * std::min(R, R * (1.0 - std::cos(0.5 * std::min(c * T, 2 * M_PI))));
+  auto project = [&](cplx q, bool disc) {
+    if (disc) {
+      const cplx w = q - centre;
+      const double rr = R - margin;
+      return std::abs(w) > rr ? centre + w * (rr / std::abs(w)) : q;
+    }
+    const double h = (std::conj(normal) * q).real() - margin;  // distance beyond the shrunk chord
+    return segment && h < 0.0 ? q - h * normal : q;
+  };
+  const cplx alpha1(plan.s(0) * plan.d(0), 0.0), alpha2(0.0, plan.s(1) * plan.d(1));
+  if (!(plan.d(0) > 0.0) || !(plan.d(1) > 0.0)) return false;
+  const cplx r = z0 - (alpha1 + alpha2) * kbar;
+  const cplx b = -alpha1 / alpha2, a = z0 / alpha2;  // q2 = a + b q1
+  cplx q1 = kbar + std::conj(alpha1) * r / (std::norm(alpha1) + std::norm(alpha2));
+  auto inside = [&](const cplx& q) { return std::abs(project(project(q, true), false) - q) <= 1e-12 * R; };
+  for (int k = 0; k < 400 && !(inside(q1) && inside(a + b * q1)); ++k) {
+    q1 = project(project(q1, true), false);
+    q1 = (project(project(a + b * q1, true), false) - a) / b;
+  }
+  const std::array<cplx, 2> q = {q1, a + b * q1};
+  if (!inside(q[0]) || !inside(q[1])) return false;
+  for (int i = 0; i < 2; ++i) {
+    const cplx w = q[i] - centre;
+    const cplx u = segment ? base / std::abs(base) : cplx(0.0, 1.0) * w / std::abs(w);
+    // q + s u on the circle: s^2 + 2 s Re(conj(u) w) + |w|^2 - R^2 = 0.
+    const double bq = (std::conj(u) * w).real(), disc = bq * bq - std::norm(w) + R * R;
+    if (!(disc > 0.0)) return false;
+    const double sm = -bq - std::sqrt(disc), sp = -bq + std::sqrt(disc);
+    std::array<double, 2> t{}, e{};
+    for (int k = 0; k < 2; ++k) {
+      const cplx point = q[i] + (k == 0 ? sm : sp) * u;
+      // point - centre = R e^{i (c t - pi / 2)}
+      double angle = std::arg((point - centre) * c * cplx(0.0, 1.0));
+      if (angle < 0.0) angle += 2 * M_PI;
+      t[k] = std::min(angle / c, T);
+    }
+    e[0] = plan.d(i) * sp / (sp - sm);  // q = (sp P- - sm P+) / (sp - sm)
+    e[1] = plan.d(i) - e[0];
+    const int first = t[0] <= t[1] ? 0 : 1;
+    th(3 * i) = t[first] - 0.5 * e[first];
+    th(3 * i + 1) = e[first];
+    th(3 * i + 2) = t[1 - first] - 0.5 * e[1 - first];
+  }
+  return true;
+}
+
 bool singular_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, double T, roll_yaw_solution& out) {
   const double c = model.c;
   const Eigen::Vector2d b = body_rates(x0, c);
@@ -435,6 +513,7 @@ bool singular_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, double
     for (int i = 0; i < 2; ++i) th.segment<3>(3 * i) << f * (T - plan.d(i)), plan.d(i), T;
     if ((solved = solve_burns(c, z0, plan, T, false, th, out.summary.iterations))) break;
   }
+  if (!solved && chord_burns(c, z0, plan, T, th)) solved = solve_burns(c, z0, plan, T, true, th, out.summary.iterations);
   for (double f1 : {0.0, 0.25, 0.5, 0.75}) {
     for (double f2 : {1.0, 0.75, 0.5}) {
       if (solved) break;
@@ -732,43 +811,18 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     return finish();
   }
 
-  // Exact: Newton on p0 from the decoupled guess; then continuation in c from 0; then the singular
-  // optimum; then the engine.
+  // Exact: Newton on p0 from the decoupled guess; where that stalls, ascent of the dual from the
+  // same guess, then Newton; the singular optimum (first for long manoeuvres); the engine last.
   bool ok = false;
-  auto attempt = [&](double cc, double TT, Eigen::Vector4d& p) {
-    const auto r = solve::shoot_costate(roll_yaw_jets{cc}, x0, TT, on_off, p, costate_cells(cc, TT));
+  auto attempt = [&](Eigen::Vector4d& p) {
+    const auto r = solve::shoot_costate(dyn, x0, T, on_off, p, costate_cells(c, T));
     s.summary.iterations += r.iterations;
     s.summary.residual_norm = r.miss;
-    // A nearly tangent switching function (a short burn on a long coast) stalls the iteration at a
-    // miss of 1e-12 or so: still far inside the 1e-10 the result promises.
-    return r.converged || r.miss <= 1e-11 * (1.0 + x0.norm());
+    // A stall above the target (rounding near a tangency, see certify_fuel) has found the costate
+    // and the switch sequence; certify_fuel finishes the durations.
+    return r.converged || r.miss <= 1e-9 * (1.0 + x0.norm());
   };
-  // Carries a solved p from parameter 0 to 1 of solve_at(lambda, p), with step control.
-  auto march = [](const auto& solve_at, Eigen::Vector4d& p) {
-    double done = 0.0, step = 0.25;
-    while (done < 1.0 && step > 1e-4) {
-      const double next = std::min(1.0, done + step);
-      Eigen::Vector4d trial = p;
-      if (solve_at(next, trial)) {
-        p = trial;
-        done = next;
-        step *= 2;
-      } else {
-        step *= 0.5;
-      }
-    }
-    return done == 1.0;
-  };
-  // At T' (<= T): direct, or continued in c.
-  auto direct = [&](double TT, Eigen::Vector4d& p) {
-    p = decoupled_fuel_costate(x0, c, TT, 2);
-    return attempt(c, TT, p);
-  };
-  auto continued_in_c = [&](double TT, Eigen::Vector4d& p) {
-    if (!(c > 0.0)) return false;
-    p = decoupled_fuel_costate(x0, 0.0, TT, 0);
-    return attempt(0.0, TT, p) && march([&](double l, Eigen::Vector4d& q) { return attempt(l * c, TT, q); }, p);
-  };
+  const Eigen::Vector4d decoupled = decoupled_fuel_costate(x0, c, T, 2);
   Eigen::Vector4d p0;
   const std::string singular_path =
       "singular optimum (p2, p4 constant at +-1, fuel |x2 - c x3| + |x4 + c x1|): the one-signed control with "
@@ -781,51 +835,38 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     p0 = s.costate0;
     path = singular_path;
   }
-  if (!ok) ok = direct(T, p0) && certify_fuel(dyn, x0, p0, T, s);
+  if (!ok) {
+    p0 = decoupled;
+    ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
+  }
   if (!ok && !long_manoeuvre && singular_fuel(dyn, x0, T, s)) {
     ok = true;
     p0 = s.costate0;
     path = singular_path;
   }
   if (!ok) {
-    ok = continued_in_c(T, p0) && certify_fuel(dyn, x0, p0, T, s);
-    path = "Newton on p0 from the decoupled c = 0 solution, continued in c";
-  }
-  if (!ok && T > 1.5 * s.min_settling_time) {
-    // Long manoeuvres that are not singular: the coupling turns the costate circle of eq. (1.16)
-    // through c T, far from the decoupled guess. Continuation in T from 1.5 T_min, where the
-    // direct start works.
-    const double T0 = 1.5 * s.min_settling_time;
-    ok = (direct(T0, p0) || continued_in_c(T0, p0)) &&
-         march([&](double l, Eigen::Vector4d& q) { return attempt(c, T0 + l * (T - T0), q); }, p0) &&
-         certify_fuel(dyn, x0, p0, T, s);
-    path = "Newton on p0 continued in T from 1.5 T_min";
-  }
-  if (!ok) {
-    // Near the singular region the optimal costate lies near the singular one: Newton from it,
-    // displaced along each axis.
-    const Eigen::Vector4d p_s = singular_costate(x0, c);
-    for (int k = 0; k < 8 && !ok; ++k) {
-      p0 = p_s;
-      p0(k / 2) += k % 2 ? -0.05 : 0.05;
-      ok = attempt(c, T, p0) && certify_fuel(dyn, x0, p0, T, s);
-    }
-    path = "Newton on p0 from the singular costate, displaced";
+    // Far from the decoupled guess (the coupling turns the costate circle of eq. 1.16 through
+    // c T; short burns on long coasts) Newton's model of the dual is poor: BFGS on the dual first.
+    p0 = decoupled;
+    const auto r = solve::maximise_costate_dual(dyn, x0, T, on_off, p0, 1e-6 * (1.0 + x0.norm()), costate_cells(c, T));
+    s.summary.iterations += r.iterations;
+    ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
+    path = "ascent of the dual (BFGS) from the decoupled c = 0 solution, then Newton on p0";
   }
   if (!ok) {
     const auto engine = roll_yaw_fuel_optimal_shooting(x0, c, T);
     s.summary.iterations += engine.summary.iterations;
     if (engine.summary.status == solve::status::optimal) {
       p0 = engine.costate0;
-      ok = attempt(c, T, p0) && certify_fuel(dyn, x0, p0, T, s);
+      ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
     }
     path = "the generic engine, polished by Newton on p0";
     if (!ok) {
       s.summary.status = solve::status::not_converged;
       const double bound = std::abs(x0(1) - c * x0(2)) + std::abs(x0(3) + c * x0(0));
       s.summary.reason = "no certified fuel-optimal control found (Newton on p0 from the decoupled solution, "
-                         "one and two burns per channel for a singular optimum, continuation in c and in T, starts "
-                         "near the singular costate, and the generic engine: " +
+                         "one and two burns per channel for a singular optimum, ascent of the dual, and the generic "
+                         "engine: " +
                          engine.summary.reason + "); every control needs fuel >= |x2 - c x3| + |x4 + c x1| = " +
                          format_number(bound) + ", the optimum exactly when a one-signed control reaches the origin";
       return finish();

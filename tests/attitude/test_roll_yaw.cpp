@@ -414,13 +414,14 @@ TEST(RollYawFuelLong, Figure114StateHeldTwentyThirtySixty) {
 
 // A state whose body rates are zero, x2 = c x3, x4 = -c x1 (it circles the origin unforced): the
 // bound is 0, so the optimum can never be singular, however long T is; its fuel falls with T.
-// (At 30 T_min this state ends not_converged: see SEEDS.md, Simplifications.)
+// (At 30 T_min it ended not_converged until a Newton stall near a tangency was finished on the
+// arc durations.)
 TEST(RollYawFuelLong, ZeroBodyRateStateIsNeverSingular) {
   const double c = 0.1;
   const vec4 x0(0.1, c * 0.05, 0.05, -c * 0.1);
   const double Tmin = att::roll_yaw_time_optimal(x0, c).settling_time;
   double previous = std::numeric_limits<double>::infinity();
-  for (double f : {2.0, 10.0}) {
+  for (double f : {2.0, 10.0, 30.0}) {
     const double T = f * Tmin;
     const auto s = att::roll_yaw_fuel_optimal(x0, c, T);
     ASSERT_EQ(s.summary.status, status::optimal) << f << ": " << s.summary.reason;
@@ -433,7 +434,9 @@ TEST(RollYawFuelLong, ZeroBodyRateStateIsNeverSingular) {
     EXPECT_LE(s.summary.max_condition_violation, 1e-10);
     const double lp = long_lp_fuel(x0, c, T);
     EXPECT_GE(lp, s.fuel - 1e-9) << f;
-    EXPECT_LE(lp - s.fuel, 1e-3 * s.fuel) << f;
+    // The LP's grid (8 cells per unit time) costs it 1.8e-3 F at 30 T_min, where the burns are
+    // short: the random long test's allowance.
+    EXPECT_LE(lp - s.fuel, 2e-3 * s.fuel) << f;
   }
 }
 
@@ -480,8 +483,8 @@ TEST(RollYawFuelLong, RandomStatesUpToThirtyMinimumTimes) {
   EXPECT_GT(singular, 0);
   EXPECT_GT(regular, 0);
   EXPECT_GT(compared, 0);
-  // Measured: 4 of the 180 end not_converged (2 singular at c = 0.3, 2 regular at c = 0.05, 0.1),
-  // one of them among the first three per c that the sanitizer pass runs: at most 1 in 30, and
-  // one in a scaled sample.
-  EXPECT_LE(failed, std::max(1, 3 * primer::test::trials(60) / 30));
+  // Measured: all 180 optimal (72 singular). Until the dual ascent and the chord start for the
+  // singular burns, 4 ended not_converged: two regular ones (c = 0.05, 0.1) whose optimum has short
+  // burns on long coasts, and two singular ones at c = 0.3 that no burn start reached.
+  EXPECT_EQ(failed, 0);
 }

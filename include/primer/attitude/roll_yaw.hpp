@@ -126,8 +126,9 @@ roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, con
 
 // Fuel-optimal roll/yaw control for settling time T. model exact: Newton on the initial costate
 // with the arcs built exactly from it (solve/arcs.hpp shoot_costate), so the number of switches
-// (four, five or six) comes out of the solve; started from the decoupled c = 0 solution of each
-// axis (eqs. 1.30-1.34), continued in c if needed, with the generic engine as the fallback;
+// (four, five or more) comes out of the solve; started from the decoupled c = 0 solution of each
+// axis (eqs. 1.30-1.34), by BFGS ascent of the dual from there where Newton stalls (long
+// manoeuvres), with the singular optimum tried and the generic engine as the fallback;
 // certified by the maximum principle (p0 rebuilt from the switches, |p2|, |p4| against the
 // controls on every arc). T below the minimum settling time gives status infeasible with the
 // minimum stated. model seed: the first-order relations of Appendix I.2, eqs. (I.7)-(I.10) with
