@@ -53,24 +53,6 @@ double span(const polar_point& p, double revolutions) {
   return revolutions * 2 * pi / coast_elements_of(p).mean_motion();
 }
 
-polar_point integrate(const polar_point& p, double t1, double tol) {
-  polar_model model;
-  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(
-      model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
-  vec10 z0;
-  z0 << p.x, p.lambda;
-  ode::options o;
-  o.rtol = o.atol = tol;
-  o.max_steps = 10000000;
-  auto rhs = [&](double t, const vec10& z, vec10& dz) { dz = sys.rhs(0, t, z); };
-  const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o);
-  polar_point q;
-  q.t = t1;
-  q.x = out.x.head<5>();
-  q.lambda = out.x.tail<5>();
-  return q;
-}
-
 // Arguments: revolutions.
 void bm_coast_closed_form(benchmark::State& state) {
   const polar_point p = coast_start();
@@ -89,7 +71,7 @@ void bm_coast_integrated(benchmark::State& state) {
   const double tol = std::pow(10.0, -static_cast<double>(state.range(1)));
   polar_point q;
   for (auto _ : state) {
-    q = integrate(p, t1, tol);
+    q = integrate_coast(p, t1, tol).point;
     benchmark::DoNotOptimize(q.lambda.data());
   }
   const polar_point exact = coast_at(coast_elements_of(p), t1);

@@ -4,6 +4,7 @@
 
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
+#include "primer/pmp/extremal.hpp"
 
 namespace primer::thrust {
 
@@ -164,6 +165,26 @@ Eigen::Vector2d eq_7_19(const coast_elements& c, double E) {
       (a / rs) * (3 * e * e * E - 3 * e * E * cE + (2 - 3 * e - 2 * e * e - 1.25 * e * e * e) * sE +
                   2.5 * e * e * std::sin(2 * E) - 0.25 * e * e * e * std::sin(3 * E));
   return {ur, ut};
+}
+
+numerical_coast integrate_coast(const polar_point& p, double t1, double tol) {
+  const polar_model model;
+  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
+  using vec10 = Eigen::Matrix<double, 10, 1>;
+  vec10 z0;
+  z0 << p.x, p.lambda;
+  ode::options o;
+  o.rtol = o.atol = tol;
+  o.max_steps = 10000000;
+  auto rhs = [&](double t, const vec10& z, vec10& dz) { dz = sys.rhs(0, t, z); };
+  const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o);
+  numerical_coast r;
+  r.status = out.status;
+  r.point.t = t1;
+  r.point.x = out.x.head<5>();
+  r.point.lambda = out.x.tail<5>();
+  r.point.H = polar_h0<double>(r.point.x, r.point.lambda);
+  return r;
 }
 
 }  // namespace primer::thrust

@@ -22,27 +22,11 @@ using primer::test::near;
 using vec10 = Eigen::Matrix<double, 10, 1>;
 constexpr double pi = std::numbers::pi;
 
-// The independent computation: RKF78 at rtol = atol = tol (1e-15 unless given) on z = [x; lambda]
-// with the engine's right-hand side in the coast mode (throttle piece 0, u = 0).
-polar_point integrate_coast(const polar_point& p, double t1, double tol = 1e-15) {
-  polar_model model;
-  model.c = 2.0;
-  const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(
-      model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
-  vec10 z0;
-  z0 << p.x, p.lambda;
-  ode::options o;
-  o.rtol = o.atol = tol;
-  o.max_steps = 2000000;
-  auto rhs = [&](double t, const vec10& z, vec10& dz) { dz = sys.rhs(0, t, z); };
-  const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o);
-  EXPECT_EQ(out.status, ode::status::completed);
-  polar_point q;
-  q.t = t1;
-  q.x = out.x.head<5>();
-  q.lambda = out.x.tail<5>();
-  q.H = polar_h0<double>(q.x, q.lambda);
-  return q;
+// The independent computation: integrate_coast, RKF78 on the engine's Hamiltonian system.
+polar_point integrate(const polar_point& p, double t1, double tol = 1e-15) {
+  const auto r = integrate_coast(p, t1, tol);
+  EXPECT_EQ(r.status, ode::status::completed);
+  return r.point;
 }
 
 // A point on an orbit of pericentre radius rp and eccentricity e at true anomaly f, with the
@@ -100,7 +84,7 @@ TEST(Coast, EllipticStateAndMultipliersOverTwentyRevolutions) {
       expect_same(coast_at(c, p.t), p, 1e-13);
       for (const double revs : {0.37, 3.5, 20.2, -4.6}) {
         const double t1 = p.t + revs * period(c);
-        expect_same(coast_at(c, t1), integrate_coast(p, t1), integration_tol);
+        expect_same(coast_at(c, t1), integrate(p, t1), integration_tol);
       }
     }
   }
@@ -116,7 +100,7 @@ TEST(Coast, IntegrationConvergesToTheClosedForm) {
   const double t1 = p.t + 20.2 * period(c);
   const polar_point exact = coast_at(c, t1);
   auto error = [&](double tol) {
-    const polar_point q = integrate_coast(p, t1, tol);
+    const polar_point q = integrate(p, t1, tol);
     return (q.x - exact.x).norm() + (q.lambda - exact.lambda).norm();
   };
   const double coarse = error(1e-11), fine = error(1e-15);
@@ -131,7 +115,7 @@ TEST(Coast, NearCircularAndCircularCoasts) {
     const coast_elements c = coast_elements_of(p);
     for (const double revs : {0.5, 7.3, 20.0}) {
       const double t1 = p.t + revs * period(c);
-      expect_same(coast_at(c, t1), integrate_coast(p, t1), integration_tol);
+      expect_same(coast_at(c, t1), integrate(p, t1), integration_tol);
     }
   }
 }
@@ -159,7 +143,7 @@ TEST(Coast, Eq725AngleFreeFixesQ0) {
     const coast_elements c = coast_elements_of(p);
     EXPECT_TRUE(near(c.Q0, q0_angle_free(c.Z, c.e, -p.H), 1e-12, 1e-13));
     const double t1 = p.t + 6.4 * period(c);
-    expect_same(coast_at(c, t1), integrate_coast(p, t1), integration_tol);
+    expect_same(coast_at(c, t1), integrate(p, t1), integration_tol);
   }
 }
 
@@ -177,7 +161,7 @@ TEST(Coast, Eq727TimeFreeMultipliersAreHarmonic) {
     EXPECT_TRUE(near(c.e * c.Z * c.Q0, -p.lambda(polar::theta), 1e-12, 1e-13));
     for (const double revs : {0.3, 11.7}) {
       const double t1 = p.t + revs * period(c);
-      const polar_point q = integrate_coast(p, t1);
+      const polar_point q = integrate(p, t1);
       const orbital_linear_point o = to_orbital_linear(q);
       const double f = o.theta - c.theta0;
       const Eigen::Vector3d m = multipliers_time_free(c.P0, c.Q0, c.R0, f);
@@ -199,7 +183,7 @@ TEST(Coast, Eq728FreeAngleAndTime) {
     const coast_elements c = coast_elements_of(p);
     EXPECT_TRUE(near(c.Q0, 0.0, 0.0, 1e-13));
     const double t1 = p.t + 9.1 * period(c);
-    const orbital_linear_point o = to_orbital_linear(integrate_coast(p, t1));
+    const orbital_linear_point o = to_orbital_linear(integrate(p, t1));
     const Eigen::Vector3d m = multipliers_free(c.P0, c.R0, o.theta - c.theta0);
     EXPECT_TRUE(near(m(0), o.Lambda_u_r, 0, integration_tol));
     EXPECT_TRUE(near(m(1), o.Lambda_u_theta, 0, integration_tol));
@@ -216,7 +200,7 @@ TEST(Coast, Eq719AgainstIntegration) {
   const coast_elements c = coast_elements_of(p);
   for (const double revs : {0.2, 2.6, 13.4}) {
     const double t1 = p.t + revs * period(c);
-    const orbital_linear_point o = to_orbital_linear(integrate_coast(p, t1));
+    const orbital_linear_point o = to_orbital_linear(integrate(p, t1));
     const double f = o.theta - c.theta0;
     const double E = f - 2 * std::atan2(c.e / (1 + std::sqrt(1 - c.e * c.e)) * std::sin(f),
                                         1 + c.e / (1 + std::sqrt(1 - c.e * c.e)) * std::cos(f));

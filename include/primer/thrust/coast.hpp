@@ -31,6 +31,7 @@
 // a problem without a running cost (thrust/polar.hpp with time weight 0) is the same.
 #include <Eigen/Core>
 
+#include "primer/ode/integrator.hpp"
 #include "primer/thrust/polar.hpp"
 
 namespace primer::thrust {
@@ -82,6 +83,15 @@ coast_elements coast_elements_of(const polar_point& p);
 polar_point coast_at(const coast_elements& c, double t);
 // The same in the orbital-linear variables.
 orbital_linear_point coast_orbital_linear_at(const coast_elements& c, double t);
+
+// The coast by numerical integration: RKF78 at rtol = atol = tol on z = [x; lambda] with the
+// polar model's engine right-hand side in the coast mode (throttle piece 0, u = 0), H set from
+// the end point. The fallback where the closed form does not apply, and its independent check.
+struct numerical_coast {
+  polar_point point;
+  ode::status status = ode::status::completed;
+};
+numerical_coast integrate_coast(const polar_point& p, double t1, double tol = 1e-15);
 
 // Eq. (7.23): K of the coast from its constants.
 double coast_k(const coast_elements& c);
