@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <random>
 
+#include "primer/attitude/detail/receding_horizon.hpp"
 #include "primer/attitude/wheels_pitch.hpp"
 #include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
@@ -255,13 +256,7 @@ TEST(WheelsClosedLoop, SpinningWheelsKeepTheRemainderOptimal) {
     ASSERT_EQ(head.status, primer::ode::status::completed);
     EXPECT_LT(head.miss, 1e-9);
     // The state at t1: the program cut at t1.
-    std::vector<att::jet_arc> cut;
-    double left = t1;
-    for (const auto& a : first.arcs) {
-      if (!(left > 0.0)) break;
-      cut.push_back({std::min(a.duration, left), a.u});
-      left -= a.duration;
-    }
+    const auto cut = att::detail::truncate(first.arcs, t1);
     const auto mid = att::apply_open_loop(plant, z0, att::piecewise_constant(cut), po, 0.0);
     ASSERT_GT(mid.z_final.tail<3>().norm(), 1e-3) << "the wheels spin at t1";
     const auto rest = att::wheels_linear_time_optimal(plant, mid.z_final, t1);
