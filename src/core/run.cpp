@@ -5,14 +5,16 @@
 #include "primer/attitude/problem_file.hpp"
 #include "primer/error.hpp"
 #include "primer/thrust/max_radius.hpp"
+#include "primer/thrust/problem_file.hpp"
 #include "primer/transfer/closed_forms.hpp"
 #include "primer/transfer/departure.hpp"
+#include "primer/transfer/problem_file.hpp"
 #include "primer/version.hpp"
 
 namespace primer {
 
 const std::vector<std::string>& problem_families() {
-  static const std::vector<std::string> families = {"attitude"};
+  static const std::vector<std::string> families = {"attitude", "power_limited", "limited_thrust"};
   return families;
 }
 
@@ -21,6 +23,8 @@ io::report solve_problem(const io::json& doc) {
   io::key_reader keys(doc, "problem file");
   const std::string family = keys.choice("problem", problem_families());
   if (family == "attitude") return attitude::solve_file(doc);
+  if (family == "power_limited") return transfer::solve_file(doc);
+  if (family == "limited_thrust") return thrust::solve_file(doc);
   throw input_error("problem", "problem family '" + family + "' has no solver");
 }
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "support/cli.hpp"
 #include "support/tolerance.hpp"
 
 namespace {
@@ -18,20 +19,9 @@ namespace {
 namespace fs = std::filesystem;
 using primer::test::near;
 
-struct run_result {
-  int code;
-  std::string out;
-};
+using primer::test::run_result;
 
-run_result run(const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + std::string(PRIMER_CLI) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
+run_result run(const std::string& args, const std::string& env = "") { return primer::test::run_cli(args, env); }
 
 std::string example(const char* name) { return std::string(PRIMER_SOURCE_DIR) + "/examples/attitude/" + name; }
 

@@ -1,0 +1,135 @@
+// The orbit-transfer families through the command line: power_limited (seed 000, chapter 3) and
+// limited_thrust (seed 002; Bryson and Ho). Each example solves; the figures are checked against
+// the seeds' closed forms and published numbers written out here, independently of the library.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "support/cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using primer::test::run_cli;
+
+constexpr double pi = 3.141592653589793;
+
+std::string example(const std::string& family, const std::string& name) {
+  return std::string(PRIMER_SOURCE_DIR) + "/examples/" + family + "/" + name;
+}
+
+json solve(const std::string& args, int expect_code = 0) {
+  const auto r = run_cli("solve " + args + " --json");
+  EXPECT_EQ(r.code, expect_code) << args << ": " << r.out;
+  EXPECT_TRUE(json::accept(r.out)) << args << ": " << r.out;
+  return json::accept(r.out) ? json::parse(r.out) : json::object();
+}
+
+TEST(CliOrbits, EveryTransferAndThrustExampleSolves) {
+  int count = 0;
+  for (const char* family : {"transfer", "thrust"})
+    for (const auto& e : fs::directory_iterator(std::string(PRIMER_SOURCE_DIR) + "/examples/" + family)) {
+      const json j = solve(e.path().string());
+      EXPECT_EQ(j.value("status", ""), "optimal") << e.path();
+      ++count;
+    }
+  EXPECT_GE(count, 5);
+}
+
+// Eq. 3.75 (Gobetz): circles l and l (1 + lambda), arrival angle free.
+double gobetz(double lambda, double T) {
+  const double s = std::sin(T / 2);
+  return lambda * lambda * (5 * T + 3 * std::sin(T)) / (8 * (5 * T * T + 3 * T * std::sin(T) - 32 * s * s));
+}
+
+TEST(CliOrbits, CircleToCircleIsGobetzsClosedForm) {
+  for (double T : {1.0, 4.71238898038469, 9.0}) {
+    const json j = solve(example("transfer", "circle_to_circle.yaml") + " --set T=" + std::to_string(T) +
+                         " --set lambda=0.03");
+    ASSERT_EQ(j["status"], "optimal");
+    const double ref = gobetz(0.03, std::stod(std::to_string(T)));
+    EXPECT_NEAR(j["cost"].get<double>() / ref, 1.0, 1e-10) << T;
+    EXPECT_LT(j["pmp_checks"]["terminal_residual"].get<double>(), 1e-10);
+  }
+}
+
+// Eq. 3.56 at eps = 0: J3 = alpha^2 (T - sin T cos(2 (phi1 - tau0) - T)) / (T^2 - sin^2 T), whose
+// minimum over tau0 is at 2 (phi1 - tau0) - T = 0 mod 2 pi (sin T > 0 for T < pi).
+TEST(CliOrbits, NonCoplanarOptimalDepartureIsThePeriodPiMinimumOfEq356) {
+  const json j = solve(example("transfer", "non_coplanar_circles.yaml") + " --set Omega_f=0.4");
+  ASSERT_EQ(j["status"], "optimal");
+  const double T = pi / 2, alpha = 0.05, phi1 = 0.4;
+  const double best = alpha * alpha * (T - std::sin(T)) / (T * T - std::sin(T) * std::sin(T));
+  EXPECT_NEAR(j["cost"].get<double>() / best, 1.0, 1e-10);
+  const double tau0 = j["tau0"].get<double>();
+  const double expect = std::fmod(phi1 - T / 2 + 2 * pi, pi);
+  EXPECT_NEAR(std::remainder(tau0 - expect, pi), 0.0, 1e-6) << tau0;
+  EXPECT_EQ(j["departure"]["local_minima"], 2);  // period pi: two minima in [0, 2 pi)
+}
+
+// The exact optimum is never worse than the seed's departure rule, evaluated by the same model.
+TEST(CliOrbits, AlignedApseLinesOptimumBeatsTheRuleOfEq350) {
+  for (const char* name : {"aligned_apse_lines.yaml", "opposite_apse_lines.yaml"}) {
+    const json j = solve(example("transfer", name));
+    ASSERT_EQ(j["status"], "optimal") << name;
+    EXPECT_LE(j["cost"].get<double>(), j["seed_closed_forms"]["cost_at_seed_tau0"].get<double>() * (1 + 1e-12));
+    EXPECT_FALSE(j["tau0_given"].get<bool>());
+  }
+}
+
+TEST(CliOrbits, BrysonHoMaximumRadiusIsThePublishedFigure) {
+  for (const char* form : {"polar", "huv"}) {
+    const json j = solve(example("thrust", "bryson_ho_max_radius.yaml") + " --set formulation=" + form);
+    ASSERT_EQ(j["status"], "optimal") << form;
+    EXPECT_NEAR(j["final_radius"].get<double>(), 1.525278, 5e-7) << form;  // Bryson and Ho's figure
+    EXPECT_LT(j["pmp_checks"]["residual_norm"].get<double>(), 1e-10);
+    EXPECT_GT(j["pmp_checks"]["min_Hbar_1"].get<double>(), 0.0);
+    // Full thrust for 3.32 at mass rate 0.0749: M(t_f) = 1 - 0.0749 * 3.32.
+    EXPECT_NEAR(j["final_mass"].get<double>(), 1 - 0.0749 * 3.32, 1e-9);
+    ASSERT_EQ(j["burns"].size(), 1u);
+  }
+}
+
+// Every key of a bad input is named, with exit code 2 and a JSON error.
+TEST(CliOrbits, BadInputsNameTheField) {
+  const std::string pl = example("transfer", "aligned_apse_lines.yaml");
+  const std::string bh = example("thrust", "bryson_ho_max_radius.yaml");
+  const std::pair<std::string, std::string> cases[] = {
+      {pl + " --set tau0=best", "tau0"},
+      {pl + " --set eps0=1.5", "eps0"},
+      {pl + " --set T=.nan", "T"},
+      {pl + " --set T=-1", "T"},
+      {pl + " --set colour=red", "colour"},
+      {pl + " --set model=elements_of_nowhere", "model"},
+      {pl + " --set E=30", "E"},  // eps0 E >= 1
+      {bh + " --set a=0", "a"},
+      {bh + " --set 'initial_orbit={apocenter: 1, pericenter: 2}'", "initial_orbit.apocenter"},
+      {bh + " --set 'initial_orbit={apocenter: 2, pericenter: 1}'", "initial_orbit"},
+      {bh + " --set 'initial_orbit={energy: 0.1, angular_momentum: 1}'", "initial_orbit.energy"},
+      {bh + " --set 'initial_orbit={energy: -0.5, angular_momentum: 1.5}'", "initial_orbit.angular_momentum"},
+      {bh + " --set target_orbit=elliptic", "target_orbit"},
+      {bh + " --set duration=free", "duration"},
+      {bh + " --set criterion=profit", "criterion"},
+  };
+  for (const auto& [args, field] : cases) {
+    const json j = solve(args, 2);
+    EXPECT_EQ(j.value("status", ""), "error") << args;
+    EXPECT_EQ(j.value("field", ""), field) << args << ": " << j.dump();
+  }
+}
+
+// {energy, angular_momentum} of the unit circle (E = -1/2, h = 1) is the same orbit as the apse radii.
+TEST(CliOrbits, OrbitByEnergyAndAngularMomentumIsTheSameCircle) {
+  const std::string bh = example("thrust", "bryson_ho_max_radius.yaml");
+  const json a = solve(bh);
+  const json b = solve(bh + " --set 'initial_orbit={energy: -0.5, angular_momentum: 1}'");
+  ASSERT_EQ(b["status"], "optimal");
+  EXPECT_DOUBLE_EQ(a["final_radius"].get<double>(), b["final_radius"].get<double>());
+}
+
+}  // namespace
