@@ -2,6 +2,7 @@
 // The library's entry points for problem files and the demo, shared by the CLI and (later) the
 // Python module: dispatch on the `problem:` key to the family that solves it.
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "primer/io/report.hpp"
@@ -13,6 +14,14 @@ const std::vector<std::string>& problem_families();
 
 // Solves a problem document. Throws primer::input_error for invalid input.
 io::report solve_problem(const io::json& doc);
+
+// An example problem file compiled into the library (the orbit-transfer examples, which the demo
+// solves): its path in the source tree and its text.
+struct built_in_example {
+  std::string_view path;
+  std::string_view text;
+};
+const std::vector<built_in_example>& built_in_examples();
 
 // One section of the demo report: a title, a sentence, and a table (first row = header).
 struct demo_section {

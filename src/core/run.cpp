@@ -95,6 +95,26 @@ std::vector<demo_section> run_demo() {
     }
   }
   out.push_back(std::move(pl));
+
+  demo_section ex{"Orbit-transfer example files (examples/transfer, examples/thrust)",
+                  "Each example problem file of the power_limited and limited_thrust families, solved as "
+                  "`primer solve FILE` would solve it.",
+                  {{"file", "status", "cost", "detail", "residual"}}};
+  for (const auto& e : built_in_examples()) {
+    const io::report r = solve_problem(io::parse_yaml(e.text, e.path));
+    const auto& f = r.fields;
+    char cost[32], res[32], detail[96] = "";
+    std::snprintf(cost, sizeof cost, "%.10g", r.cost);
+    std::snprintf(res, sizeof res, "%.1e", r.summary.residual_norm);
+    if (f.contains("delta_theta"))
+      std::snprintf(detail, sizeof detail, "tau0 = %.6f, delta_theta = %.6f", f["tau0"].get<double>(),
+                    f["delta_theta"].get<double>());
+    else if (f.contains("final_radius"))
+      std::snprintf(detail, sizeof detail, "r(t_f) = %.10f, M(t_f) = %.6f", f["final_radius"].get<double>(),
+                    f["final_mass"].get<double>());
+    ex.table.push_back({std::string(e.path), solve::to_string(r.summary.status), cost, detail, res});
+  }
+  out.push_back(std::move(ex));
   return out;
 }
 
