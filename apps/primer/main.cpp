@@ -77,12 +77,16 @@ primer::io::json load(const std::string& file, const std::vector<std::string>& s
 int run_solve(const std::string& file, const std::vector<std::string>& sets, bool as_json,
               const std::string& out_dir) {
   return guarded(as_json, [&] {
-    const auto report = primer::solve_problem(load(file, sets));
+    auto report = primer::solve_problem(load(file, sets));
+    if (!out_dir.empty()) {
+      const char* gnuplot = std::getenv("PRIMER_GNUPLOT");
+      for (auto& w : primer::io::write_output_dir(report, out_dir, gnuplot ? gnuplot : "gnuplot"))
+        report.warnings.push_back(std::move(w));
+    }
     if (as_json)
       std::cout << report.to_json().dump(2) << "\n";
     else
       print_human(report);
-    if (!out_dir.empty()) primer::io::write_output_dir(report, out_dir);
     return exit_for(report.summary.status);
   });
 }

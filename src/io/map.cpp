@@ -1,15 +1,11 @@
 #include "primer/io/map.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cmath>
 #include <condition_variable>
-#include <fcntl.h>
 #include <fstream>
 #include <limits>
 #include <mutex>
@@ -462,28 +458,11 @@ map_files write_map_dir(const map_result& r, const std::filesystem::path& dir, c
     write_text_file(staging / "map.csv", map_csv(r));
     write_text_file(staging / "map.gp", map_gnuplot_script(r, title));
     json summary = map_summary(r);
-    // gnuplot runs in the staging folder (a child process), its messages into a log.
-    const fs::path log = staging / "gnuplot.log";
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addchdir_np(&actions, staging.c_str());
-    posix_spawn_file_actions_addopen(&actions, 1, "gnuplot.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-    std::string program = gnuplot, script = "map.gp";
-    char* argv[] = {program.data(), script.data(), nullptr};
-    pid_t pid = 0;
-    const int spawned = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
-    posix_spawn_file_actions_destroy(&actions);
-    int status = -1;
-    if (spawned == 0) waitpid(pid, &status, 0);
-    // posix_spawnp reports a program it cannot run as an error, the shell's way as exit 127.
-    const int code = spawned != 0 ? 127 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream in(log);
+    // gnuplot runs in the staging folder (a child process).
+    const gnuplot_run g = run_gnuplot(staging, "map.gp", gnuplot);
+    const int code = g.code;
     std::ostringstream text;
-    text << in.rdbuf();
-    in.close();
-    std::error_code ec;
-    fs::remove(log, ec);
+    text << g.messages;
     files.png = code == 0 && fs::exists(staging / "map.png");
     if (code == 127)
       files.warnings.push_back("gnuplot ('" + gnuplot + "') was not found, so map.png was not drawn; install it "

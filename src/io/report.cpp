@@ -1,5 +1,10 @@
 #include "primer/io/report.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -90,11 +95,59 @@ void write_folder_atomically(const std::filesystem::path& dir,
   }
 }
 
-void write_output_dir(const report& r, const std::filesystem::path& dir) {
+gnuplot_run run_gnuplot(const std::filesystem::path& folder, const std::string& script, const std::string& gnuplot) {
+  namespace fs = std::filesystem;
+  const std::string log_name = script + ".log";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, folder.c_str());
+  posix_spawn_file_actions_addopen(&actions, 1, log_name.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::string program = gnuplot, arg = script;
+  char* argv[] = {program.data(), arg.data(), nullptr};
+  pid_t pid = 0;
+  const int spawned = posix_spawnp(&pid, program.c_str(), &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  int status = -1;
+  if (spawned == 0) waitpid(pid, &status, 0);
+  gnuplot_run out;
+  // posix_spawnp reports a program it cannot run as an error, the shell's way as exit 127.
+  out.code = spawned != 0 ? 127 : WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const fs::path log = folder / log_name;
+  std::ifstream in(log);
+  std::ostringstream text;
+  text << in.rdbuf();
+  in.close();
+  std::error_code ec;
+  fs::remove(log, ec);
+  out.messages = text.str();
+  return out;
+}
+
+std::vector<std::string> write_output_dir(const report& r, const std::filesystem::path& dir,
+                                          const std::string& gnuplot) {
+  std::vector<std::string> warnings;
   write_folder_atomically(dir, [&](const std::filesystem::path& staging) {
-    write_text_file(staging / "result.json", r.to_json().dump(2) + "\n");
     for (const auto& t : r.tables) write_text_file(staging / (t.name + ".csv"), to_csv(t));
+    bool missing = false;
+    for (const auto& p : r.plots) {
+      const std::string script = p.name + ".gp";
+      write_text_file(staging / script, p.script);
+      if (missing) continue;
+      const gnuplot_run g = run_gnuplot(staging, script, gnuplot);
+      if (g.code == 127) {
+        missing = true;
+        warnings.push_back("gnuplot ('" + gnuplot + "') was not found, so the .png figures were not drawn; install it "
+                           "(Debian: apt-get install gnuplot-nox) and run `gnuplot <name>.gp` in " + dir.string());
+      } else if (g.code != 0 || !std::filesystem::exists(staging / (p.name + ".png"))) {
+        warnings.push_back("gnuplot failed on " + script + " (exit " + std::to_string(g.code) + "): " + g.messages);
+      }
+    }
+    json j = r.to_json();
+    for (const auto& w : warnings) j["warnings"].push_back(w);
+    write_text_file(staging / "result.json", j.dump(2) + "\n");
   });
+  return warnings;
 }
 
 }  // namespace primer::io

@@ -20,14 +20,53 @@ const std::vector<std::string> accepted_keys = {"problem",      "criterion", "fo
 io::table trajectory(const max_radius_solution& s, double tf, double c) {
   io::table t{"trajectory", {"t", "r", "theta", "u_r", "u_theta", "mass", "psi", "Hbar_1", "throttle"}, {}};
   constexpr int samples = 200;
+  constexpr double two_pi = 6.283185307179586;
+  double psi_prev = 0.0;
   for (int k = 0; k <= samples; ++k) {
     const polar_point p = polar_at(s, tf * k / samples);
     const double h1 = polar_h1_max(p.x, p.lambda, c);
+    // The thrust along the primer vector (eq. 3.4), psi above the local horizon, unwrapped so that
+    // a fast turn through 180 degrees shows as one.
+    double psi = std::atan2(p.lambda(polar::u_r), p.lambda(polar::u_theta));
+    if (k > 0) psi -= two_pi * std::round((psi - psi_prev) / two_pi);
+    psi_prev = psi;
     t.rows.push_back({p.t, p.x(polar::r), p.x(polar::theta), p.x(polar::u_r), p.x(polar::u_theta),
-                      1.0 / p.x(polar::mu), std::atan2(p.lambda(polar::u_r), p.lambda(polar::u_theta)), h1,
-                      h1 > 0.0 ? 1.0 : 0.0});
+                      1.0 / p.x(polar::mu), psi, h1, h1 > 0.0 ? 1.0 : 0.0});
   }
   return t;
+}
+
+// gnuplot's conic r(theta) = p / (1 + e cos(theta - w)) of an orbit with its perigee at w.
+std::string conic(const apse_radii& o, double w) {
+  const double p = 2.0 * o.apocenter * o.pericenter / (o.apocenter + o.pericenter);
+  const double e = (o.apocenter - o.pericenter) / (o.apocenter + o.pericenter);
+  return "(" + format_number(p) + " / (1 + " + format_number(e) + " * cos(t - " + format_number(w) + ")))";
+}
+
+// The figures of a transfer: the path in the plane with the thrust arcs marked over the two
+// orbits, and the switching function Hbar_1, the thrust angle psi and the mass against time
+// (from trajectory.csv: t, r, theta, u_r, u_theta, mass, psi, Hbar_1, throttle).
+std::vector<io::plot> transfer_plots(const apse_radii& from, const apse_radii& to, double to_perigee) {
+  const std::string head = "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n";
+  io::plot path{"trajectory", head + "set output 'trajectory.png'\nset size ratio -1\nset grid\n"
+                "set title 'limited thrust: the transfer (thrust arcs red, coasts blue)'\n"
+                "set xlabel 'x = r cos theta'\nset ylabel 'y = r sin theta'\nset key outside bottom\n"
+                "plot sample [t=0:2*pi] '+' using (" + conic(from, 0.0) + " * cos(t)):(" + conic(from, 0.0) +
+                " * sin(t)) with lines dt 2 lc rgb 'gray50' title 'initial orbit', \\\n"
+                "     [t=0:2*pi] '+' using (" + conic(to, to_perigee) + " * cos(t)):(" + conic(to, to_perigee) +
+                " * sin(t)) with lines dt 2 lc rgb 'black' title 'target orbit', \\\n"
+                "     'trajectory.csv' skip 1 using ($2 * cos($3)):($2 * sin($3)) with lines lw 1 lc rgb 'blue' "
+                "title 'coast', \\\n"
+                "     '' skip 1 using ($9 > 0.5 ? $2 * cos($3) : 1/0):($2 * sin($3)) with lines lw 3 lc rgb 'red' "
+                "title 'thrust'\n"};
+  io::plot signals{"signals", head + "set output 'signals.png'\nset multiplot layout 3,1\nset grid\nset xlabel 't'\n"
+                   "set ylabel 'Hbar_1 (eq. 3.5)'\nplot 'trajectory.csv' skip 1 using 1:8 with lines lw 2 notitle, "
+                   "0 with lines lc rgb 'black' notitle\n"
+                   "set ylabel 'thrust angle psi (deg)'\nplot 'trajectory.csv' skip 1 using 1:($9 > 0.5 ? $7 * 180 / pi : "
+                   "1/0) with lines lw 2 notitle\n"
+                   "set ylabel 'mass M / M(0)'\nplot 'trajectory.csv' skip 1 using 1:6 with lines lw 2 notitle\n"
+                   "unset multiplot\n"};
+  return {path, signals};
 }
 
 }  // namespace
@@ -135,6 +174,7 @@ io::report solve_file(const io::json& doc) {
                             {"min_Hbar_1", s.min_switching},
                             {"hamiltonian", s.hamiltonian}};
   r.tables.push_back(trajectory(s, pb.tf, pb.engine.c));
+  r.plots = transfer_plots(initial, {s.final_radius, s.final_radius}, 0.0);
   return r;
 }
 

@@ -132,6 +132,18 @@ io::report solve_file(const io::json& doc) {
   const io::json forms = seed_closed_forms(pb);
   if (!forms.empty()) r.fields["seed_closed_forms"] = forms;
   r.tables.push_back(trajectory(s, pb.tau0, pb.T));
+  r.plots.push_back(
+      {"trajectory",
+       "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n"
+       "set output 'trajectory.png'\nset multiplot layout 2,1\nset grid\n"
+       "set title 'power-limited transfer: the path relative to O (rotating frame, units of l)'\n"
+       "set xlabel 'x1 (along-track)'\nset ylabel 'x3 (radial)'\n"
+       "plot 'trajectory.csv' skip 1 using 2:4 with lines lw 2 title 'in plane', "
+       "'' skip 1 using 2:6 with lines lw 2 title 'x5 (out of plane) against x1'\n"
+       "set title 'the optimal thrust acceleration'\nset xlabel 'tau'\nset ylabel 'u = A / (l n^2)'\n"
+       "plot 'trajectory.csv' skip 1 using 1:8 with lines lw 2 title 'u1 (circumferential)', "
+       "'' skip 1 using 1:9 with lines lw 2 title 'u2 (radial)', '' skip 1 using 1:10 with lines lw 2 "
+       "title 'u3 (out of plane)'\nunset multiplot\n"});
   return r;
 }
 

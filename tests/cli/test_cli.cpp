@@ -272,10 +272,7 @@ TEST(Cli, MapWritesCsvSummaryScriptAndPng) {
   EXPECT_TRUE(fs::exists(dir / "map.json"));
   if (std::system("gnuplot --version > /dev/null 2>&1") == 0) {
     EXPECT_TRUE(j["png"].get<bool>()) << r.out;
-    std::ifstream png(dir / "map.png", std::ios::binary);
-    char sig[8] = {};
-    png.read(sig, 8);
-    EXPECT_EQ(std::string(sig, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_TRUE(primer::test::is_png(dir / "map.png"));
   }
   // Without gnuplot: still exit 0, CSV and script written, and how to get the PNG.
   fs::remove_all(dir);

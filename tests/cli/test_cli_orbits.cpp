@@ -6,8 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "support/cli.hpp"
 
@@ -130,6 +133,38 @@ TEST(CliOrbits, OrbitByEnergyAndAngularMomentumIsTheSameCircle) {
   const json b = solve(bh + " --set 'initial_orbit={energy: -0.5, angular_momentum: 1}'");
   ASSERT_EQ(b["status"], "optimal");
   EXPECT_DOUBLE_EQ(a["final_radius"].get<double>(), b["final_radius"].get<double>());
+}
+
+// --out: result.json, trajectory.csv and the figures (PNG when gnuplot is there; without it a
+// warning that says how to get them, and everything else still written).
+TEST(CliOrbits, OutWritesTablesAndFigures) {
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_orbits_out";
+  const std::pair<std::string, std::vector<std::string>> cases[] = {
+      {example("thrust", "bryson_ho_max_radius.yaml"), {"trajectory", "signals"}},
+      {example("transfer", "circle_to_circle.yaml"), {"trajectory"}}};
+  const bool have_gnuplot = std::system("gnuplot --version > /dev/null 2>&1") == 0;
+  for (const auto& [file, figures] : cases) {
+    fs::remove_all(dir);
+    const auto r = run_cli("solve " + file + " --json --out " + dir.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(fs::exists(dir / "result.json"));
+    EXPECT_TRUE(fs::exists(dir / "trajectory.csv"));
+    for (const auto& f : figures) {
+      EXPECT_TRUE(fs::exists(dir / (f + ".gp"))) << f;
+      if (have_gnuplot) {
+        EXPECT_TRUE(primer::test::is_png(dir / (f + ".png"))) << file << " " << f;
+      }
+    }
+    EXPECT_TRUE(json::parse(r.out)["warnings"].empty()) << r.out;
+  }
+  fs::remove_all(dir);
+  const auto none = run_cli("solve " + cases[0].first + " --json --out " + dir.string(),
+                            "PRIMER_GNUPLOT=primer-no-such-gnuplot ");
+  EXPECT_EQ(none.code, 0);
+  EXPECT_NE(none.out.find("apt-get install gnuplot-nox"), std::string::npos) << none.out;
+  EXPECT_TRUE(fs::exists(dir / "trajectory.gp"));
+  EXPECT_FALSE(fs::exists(dir / "trajectory.png"));
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // Runs the primer command line (PRIMER_CLI, set by tests/cli/CMakeLists.txt) and captures stdout.
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -21,6 +23,14 @@ inline run_result run_cli(const std::string& args, const std::string& env = "") 
   while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int status = pclose(p);
   return {WEXITSTATUS(status), out};
+}
+
+// Whether `path` is a file that starts with the PNG signature.
+inline bool is_png(const std::filesystem::path& path) {
+  std::ifstream png(path, std::ios::binary);
+  char sig[8] = {};
+  png.read(sig, 8);
+  return std::string(sig, 8) == std::string("\x89PNG\r\n\x1a\n", 8);
 }
 
 }  // namespace primer::test

@@ -84,6 +84,39 @@ TEST(LinearQuadratic, DoubleIntegratorMatchesTheClosedForm) {
   EXPECT_TRUE(near(unit.cost, 6.0 / 8.0, 1e-12));
 }
 
+// A model with data, solved as a temporary: the solution's control(tau) must not depend on the
+// model object outliving solve_lq (it once kept a reference to it: under ASan a
+// stack-use-after-scope, in Release a control that drifted off at some samples). The reference is
+// p' = -A^T p integrated here from p(tau0), u = B^T p.
+struct forced_oscillator {
+  static constexpr int state_dim = 2, control_dim = 1;
+  double q = 0.0;
+  [[nodiscard]] matrix<2, 2> a(double t) const {
+    return (matrix<2, 2>() << 0, 1, -1.0 - q * std::cos(2.0 * t), 0).finished();
+  }
+  [[nodiscard]] matrix<2, 1> b(double t) const { return {0.0, 1.0 + q * std::sin(t)}; }
+};
+
+lq_solution<2, 1> solve_with_temporary_model(double q, const lq_problem<2>& pb) {
+  return solve_lq(forced_oscillator{q}, pb);
+}
+
+TEST(LinearQuadratic, SolutionOutlivesItsModel) {
+  const double q = 0.7;
+  const auto pb = fixed_end(0.2, 4.0, {0.3, -0.1}, {-0.2, 0.4});
+  const auto sol = solve_with_temporary_model(q, pb);
+  ASSERT_EQ(sol.summary.status, primer::solve::status::optimal);
+  const forced_oscillator m{q};
+  auto rhs = [&m](double t, const primer::ode::vec<2>& p, primer::ode::vec<2>& dp) { dp = -m.a(t).transpose() * p; };
+  primer::ode::options o;
+  o.rtol = o.atol = 1e-13;
+  for (double f : {0.1, 0.35, 0.5, 0.8, 1.0}) {
+    const double t = pb.tau0 + f * pb.T;
+    const auto out = primer::ode::integrate<2>(rhs, pb.tau0, sol.p_initial, t, o);
+    EXPECT_TRUE(near(sol.control(t)(0), (m.b(t).transpose() * out.x)(0), 1e-9, 1e-10)) << t;
+  }
+}
+
 TEST(LinearQuadratic, ClosedFormTransitionWithQuadratureGramianAgrees) {
   const auto pb = fixed_end(0.4, 3.0, {0.1, -0.2}, {1.0, 0.5});
   const auto a = solve_lq(double_integrator{}, pb);

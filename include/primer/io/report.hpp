@@ -21,6 +21,13 @@ struct table {
   std::vector<std::vector<double>> rows;
 };
 
+// A figure of a result: a gnuplot script that reads the result's CSV tables (by file name, in the
+// output folder) and writes <name>.png there.
+struct plot {
+  std::string name;
+  std::string script;
+};
+
 struct report {
   std::string problem;  // the family
   solve::summary summary;
@@ -28,13 +35,26 @@ struct report {
   json fields = json::object();  // the family's own result fields
   std::vector<std::string> warnings;
   std::vector<table> tables;
+  std::vector<plot> plots;
 
   [[nodiscard]] json to_json() const;
 };
 
-// Writes <dir>/result.json and <dir>/<table>.csv atomically: everything goes to a fresh sibling
-// folder first, which replaces `dir` only once complete, so a failure leaves no partial result.
-void write_output_dir(const report& r, const std::filesystem::path& dir);
+// What a gnuplot child process did: its exit code (127: the program was not found) and messages.
+struct gnuplot_run {
+  int code = 127;
+  std::string messages;
+};
+// Runs `gnuplot script` with `folder` as its working directory.
+gnuplot_run run_gnuplot(const std::filesystem::path& folder, const std::string& script,
+                        const std::string& gnuplot = "gnuplot");
+
+// Writes <dir>/result.json, <dir>/<table>.csv and, for each plot, <dir>/<plot>.gp and (drawn by
+// `gnuplot`) <dir>/<plot>.png, atomically: everything goes to a fresh sibling folder first, which
+// replaces `dir` only once complete, so a failure leaves no partial result. A missing or failing
+// gnuplot is not an error: the returned warnings say so (and result.json lists them).
+std::vector<std::string> write_output_dir(const report& r, const std::filesystem::path& dir,
+                                          const std::string& gnuplot = "gnuplot");
 
 // Calls `fill(staging)` on a fresh sibling folder of `dir`, then replaces `dir` with it, so that
 // no partial result ever has the final name. An exception from `fill` removes the staging folder

@@ -451,7 +451,8 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
 
   // Independent propagation of the Hamiltonian system [x; p; j].
   constexpr int dim = 2 * n + 1;
-  auto rhs = [&model](double t, const matrix<dim>& z, matrix<dim>& dz) {
+  // By value: the dense trajectory keeps a copy of rhs, which outlives this call (control(tau)).
+  auto rhs = [model](double t, const matrix<dim>& z, matrix<dim>& dz) {
     const matrix<n, n> a = model.a(t);
     const matrix<n, m> b = model.b(t);
     const matrix<n> x = z.template head<n>();
