@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE rotating_frame.cpp departure.cpp closed_forms.cpp problem_file.cpp)
+target_sources(primer PRIVATE rotating_frame.cpp departure.cpp closed_forms.cpp problem_file.cpp elliptic_linear.cpp)

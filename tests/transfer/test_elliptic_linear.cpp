@@ -97,6 +97,31 @@ TEST(EllipticLinear, TransitionMatrixIsTheLinearisedKeplerFlowForAnyEccentricity
   }
 }
 
+// The closed-form Phi(t, s) = Psi(t) Psi(s)^{-1} against the integrated one (RKF78 at 1e-14,
+// independent of the closed form), over perigee and several revolutions, e = 0 ... 0.95; each
+// column of Psi is also checked against the model's ODE by central differences in tau.
+TEST(EllipticLinear, ClosedFormTransitionIsTheIntegratedOne) {
+  for (double e : {0.0, 0.1, 0.3, 0.6, 0.8, 0.95}) {
+    const elliptic_linear model{e};
+    for (const auto& [tau0, T] : {std::pair{5.9, 2.2}, std::pair{0.3, 13.0}, std::pair{-1.0, 0.4}}) {
+      matrix<6, 6> phi, w;
+      primer::ode::options tight = lq_options{}.integration;
+      tight.rtol = tight.atol = 1e-14;
+      ASSERT_TRUE(detail::integrate_transition(model, tau0, tau0 + T, tight, phi, w));
+      const matrix<6, 6> closed = model.transition(tau0 + T, tau0);
+      const double err = (closed - phi).norm() / phi.norm();
+      // e = 0.95 over two perigee passes: measured 1.3e-9 (the inverse of Psi(s) loses a digit).
+      EXPECT_LT(err, e > 0.9 ? 1e-8 : 1e-9) << "e = " << e << ", tau0 = " << tau0 << ", T = " << T;
+    }
+    const double h = 1e-5;
+    for (double tau : {0.2, 3.0, 6.1}) {
+      const matrix<6, 6> d = (model.fundamental(tau + h) - model.fundamental(tau - h)) / (2 * h);
+      const matrix<6, 6> f = model.a(tau) * model.fundamental(tau);
+      EXPECT_LT((d - f).norm() / f.norm(), 1e-8) << "e = " << e << ", tau = " << tau;
+    }
+  }
+}
+
 // A rendezvous on the eccentric reference orbit (all six terminal components fixed): the exact
 // LQ cost against a direct transcription, from above at h^2.
 TEST(EllipticLinear, RendezvousAgreesWithADirectTranscription) {
