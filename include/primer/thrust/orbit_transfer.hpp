@@ -1,0 +1,175 @@
+#pragma once
+// Minimum-fuel limited-thrust transfer between two coplanar orbits, with the thrust structure
+// (how many burns, where the coasts are) found by the solver from the switching-function events.
+//
+// Seed 002_386553c48b327123.txt (Fraeijs de Veubeke 1965), sections 2-3, polar formulation
+// (thrust/polar.hpp: state (r, theta, u_r, u_theta, mu), mu = M* / M, units of section 2).
+//
+// Cost. The seed minimises mu(b) (eq. 3.17, Mayer form, lambda_mu(b) = -1 by eq. 3.25). The engine
+// works in Lagrange form: the propellant 1 - M(b)/M* = int |u| / c dt (|u| = a xi, the mass flow
+// a xi / c), i.e. the ball set's magnitude law on [0, a] with l1 = 1 / c. Both costs are monotone
+// in M(b), so they have the same extremals; the engine's costate is p = lambda_seed / mu(b)^2 in
+// the position and velocity components and p_mu = lambda_mu + 1 / mu^2 (scaled likewise), so that
+// p_mu(b) = 0 replaces (3.25), and the engine's switching function
+//     sigma - l1 = mu |p_u| + mu^2 p_mu / c - 1 / c = mu Hbar_1 (in the engine's scaling)
+// has the sign of the seed's Hbar_1, eq. (3.5): full thrust when > 0, cutoff when < 0 (3.6).
+//
+// Boundary conditions and transversality (derived in docs/SEEDS.md, "Orbit transfer"):
+//  - departure from an orbit of energy q(a) and angular momentum k(a), (3.10)-(3.11), or of
+//    apocenter and pericenter, (3.12)-(3.13); mu(a) = 1 (3.16). With the departure point free on
+//    that orbit (its true anomaly f0 an unknown), eliminating the multipliers of (3.22) gives
+//    (3.23) H0(a) = 0 when the polar angle is free, (3.27) H0(a) - lambda_theta u_theta/r = 0 when
+//    it is fixed. On a circle the constraints (3.10)-(3.11) fix (r, u_r, u_theta) (their gradients
+//    are parallel there: no condition on lambda(a)); likewise a fixed departure point.
+//  - arrival on an orbit (q(b), k(b)): (3.14)-(3.15) and (3.24) / (3.27) at b (the determinant of
+//    [lambda; grad c3; grad c4] over (r, u_r, u_theta) is r H0); on a circle (r, u_r, u_theta) are
+//    fixed instead, the multipliers free.
+//  - polar angle free: lambda_theta = 0 (3.18)-(3.19); fixed, (3.26): lambda_theta an unknown
+//    constant and theta(b) - theta(a) = the angle.
+//  - duration free: H = 0 (3.20)-(3.21); fixed, (3.28): H an unknown constant.
+// Departure-coast symmetry: with the departure point free (always on a circle) and both the angle
+// and the duration free, a coast along the departure orbit before the first burn gives a family of
+// equivalent extremals (the rest rotated and delayed), and the shooting Jacobian is singular.
+// There H(a) = H0(a) + a (sigma - l1)^+ with H0(a) = 0, so H = 0 is equivalent to sigma(a) <= l1;
+// the solver imposes sigma(a) = l1 (the first burn starts at departure) in place of H = 0, and
+// reports H as a check.
+//
+// Automatic start (no user guess): the impulsive two-burn apse-to-apse transfer (Hohmann between
+// circles) from the departure orbit's pericentre to the target's apocentre (or apocentre to
+// pericentre when lowering), with its primer vector in closed form on the transfer ellipse from
+// the coast multipliers of seed section 7, eq. (7.28) (angle and time free: Lambda_t = K = Q0 = 0)
+// with P0 = e/2, R0 = (e^2 - 2)/2 (derived in docs/SEEDS.md: then lambda_u = (0, 1) at both apses
+// and |lambda_u| < 1 between), scaled so that the switching function is at its threshold at the
+// start of a finite first burn centred on the impulse. Shot directly on the bang-bang law; if that
+// fails, a smoothing homotopy in the throttle law (l2 = eps, magnitude sat((sigma - l1)/eps, 0, a),
+// the engine's l2 -> l1 blend with l1 kept), then a homotopy in the thrust a from a larger value
+// where the burns are short and the impulsive guess is close. A fixed duration or angle is reached
+// by continuation from the free solution.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "primer/solve/shooting.hpp"
+#include "primer/solve/summary.hpp"
+#include "primer/thrust/coast.hpp"
+#include "primer/thrust/polar.hpp"
+
+namespace primer::thrust {
+
+// A Kepler orbit of the plane (units of seed section 2, gravitational parameter 1), given by its
+// apocenter and pericenter radii or by its energy and angular momentum, eqs. (3.12)-(3.13).
+struct orbit_spec {
+  enum class kind { apsides, energy_momentum };
+  orbit_spec::kind given = kind::apsides;
+  double apocenter = 1.0;         // alpha > 0 (kind::apsides)
+  double pericenter = 1.0;        // beta in (0, alpha] (kind::apsides)
+  double energy = -0.5;           // q < 0 (kind::energy_momentum)
+  double angular_momentum = 1.0;  // k > 0 with 1 + 2 q k^2 in [0, 1) (kind::energy_momentum)
+
+  static orbit_spec circle(double radius) { return {kind::apsides, radius, radius, 0.0, 0.0}; }
+  static orbit_spec apsides(double alpha, double beta) { return {kind::apsides, alpha, beta, 0, 0}; }
+  static orbit_spec from_energy_momentum(double q, double k) {
+    return {kind::energy_momentum, 0, 0, q, k};
+  }
+  // The four quantities whatever was given: (3.12)-(3.13) and their inverse.
+  [[nodiscard]] double q() const;
+  [[nodiscard]] double k() const;
+  [[nodiscard]] double alpha() const;
+  [[nodiscard]] double beta() const;
+  [[nodiscard]] double eccentricity() const;  // (alpha - beta) / (alpha + beta)
+  [[nodiscard]] bool is_circle() const;       // alpha - beta <= 1e-12 alpha
+  // Throws primer::input_error naming `field` (e.g. "initial_orbit.pericenter").
+  void validate(const std::string& field) const;
+};
+
+// A fixed departure state (r, theta, u_r, u_theta); mu = 1.
+struct departure_state {
+  double r = 1.0, theta = 0.0, u_r = 0.0, u_theta = 1.0;
+};
+
+struct orbit_transfer_problem {
+  rocket engine{0.1, 1.0};  // a, c of seed section 2
+  orbit_spec initial_orbit = orbit_spec::circle(1.0);
+  orbit_spec target_orbit = orbit_spec::circle(1.5);
+  // When set, the departure point is fixed there (initial_orbit is then not used); otherwise it
+  // is free on initial_orbit (the apse line of both orbits free).
+  std::optional<departure_state> initial_state;
+  std::optional<double> duration;     // t(b) - t(a), free when unset (> 0)
+  std::optional<double> polar_angle;  // theta(b) - theta(a), free when unset (> 0)
+  // Throws primer::input_error naming the field, the allowed range and the value.
+  void validate() const;
+};
+
+// One burn (full thrust) of the solution.
+struct burn {
+  double start = 0.0, end = 0.0;
+  double delta_v = 0.0;  // c ln(mu(end) / mu(start)) = int a mu dt (the thrust acceleration)
+};
+
+// The necessary conditions, checked on the solution.
+struct transfer_checks {
+  Eigen::VectorXd boundary_residuals;  // the shooting equations (terminal, transversality)
+  double hamiltonian = 0.0;            // H (engine form); 0 when the duration is free
+  double hamiltonian_drift = 0.0;      // max |H(t) - H(0)|
+  double lambda_theta = 0.0;           // the isoperimetric constant (0 when the angle is free)
+  double max_condition_violation = 0.0;  // sign of Hbar_1 against the throttle applied, max over
+                                         // the step points of the distance into the wrong side
+  double switching_residual = 0.0;       // max |sigma - l1| at the switches
+  double departure_switching = 0.0;      // sigma(a) - l1 (0 when imposed, see above)
+};
+
+struct orbit_transfer_solution {
+  solve::summary summary;
+  double final_mass = 0.0;   // M(b) / M*, departure mass 1
+  double delta_v = 0.0;      // c ln(M(a) / M(b))
+  double cost = 0.0;         // propellant 1 - final_mass
+  double duration = 0.0;     // t(b) - t(a)
+  double polar_angle = 0.0;  // theta(b) - theta(a)
+  double departure_true_anomaly = 0.0;  // of the departure point on initial_orbit (0 on a circle)
+  double impulsive_delta_v = 0.0;  // the two-impulse apse-to-apse transfer of the start
+  std::vector<burn> burns;
+  std::vector<double> switch_times;
+  transfer_checks checks;
+  vec5 x0 = vec5::Zero();        // departure state
+  vec5 costate0 = vec5::Zero();  // engine costate p(a)
+  solve::extremal<10> extremal;  // dense state and costate, z = [x; p]
+  std::vector<std::string> stages;
+};
+
+// Solves the problem by the indirect engine with the automatic start described above.
+// Numerical failure is a status with a reason.
+orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem);
+
+// Closed forms for the impulsive limit (vis-viva; used for the start and reported, and checked
+// against an independent computation in the tests).
+// Hohmann transfer between circles r1, r2: the sum of the two tangential impulses.
+double hohmann_delta_v(double r1, double r2);
+// The two tangential impulses of the apse-to-apse transfer from radius r_dep on the departure
+// orbit (an apse of it) to radius r_arr on the target orbit (an apse of it).
+struct impulsive_transfer {
+  double r_dep = 0.0, r_arr = 0.0;  // apses of the transfer ellipse
+  double dv1 = 0.0, dv2 = 0.0;      // magnitudes of the impulses
+  double transfer_time = 0.0;       // half the transfer ellipse's period
+  bool raising = true;              // r_arr > r_dep: prograde impulses
+};
+impulsive_transfer apse_to_apse(const orbit_spec& from, const orbit_spec& to);
+
+// The primer vector of the impulsive transfer along its ellipse (eccentricity e, pericentre at
+// f = 0), seed multipliers (lambda_r, lambda_u_r, lambda_u_theta) at true anomaly f for the
+// ellipse of angular momentum k = 1 / Z: eqs. (7.28) and (7.2) with P0 = e/2, R0 = (e^2 - 2)/2.
+Eigen::Vector3d hohmann_primer(double e, double k, double f);
+
+// The high-thrust limit: the same problem solved for each acceleration factor.
+struct high_thrust_row {
+  double a = 0.0;
+  solve::status status = solve::status::not_converged;
+  double delta_v = 0.0;
+  double final_mass = 0.0;
+  int burns = 0;
+  double duration = 0.0;
+};
+std::vector<high_thrust_row> high_thrust_table(const orbit_transfer_problem& problem,
+                                               const std::vector<double>& a_values);
+
+}  // namespace primer::thrust

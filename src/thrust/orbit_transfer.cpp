@@ -1,0 +1,605 @@
+#include "primer/thrust/orbit_transfer.hpp"
+
+#include <unsupported/Eigen/AutoDiff>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "primer/error.hpp"
+#include "primer/ode/hybrid.hpp"
+#include "primer/solve/continuation.hpp"
+#include "primer/solve/nonlinear.hpp"
+
+namespace primer::thrust {
+
+// ---- orbits ------------------------------------------------------------------------------------
+
+double orbit_spec::q() const {
+  return given == kind::apsides ? -1.0 / (apocenter + pericenter) : energy;  // (3.12)
+}
+double orbit_spec::k() const {
+  return given == kind::apsides ? std::sqrt(2 * apocenter * pericenter / (apocenter + pericenter))
+                                : angular_momentum;  // (3.13)
+}
+double orbit_spec::eccentricity() const {
+  if (given == kind::apsides) return (apocenter - pericenter) / (apocenter + pericenter);
+  return std::sqrt(std::max(0.0, 1 + 2 * energy * angular_momentum * angular_momentum));
+}
+// (3.12)-(3.13) inverted: alpha + beta = -1/q, alpha beta = -k^2 / (2q), i.e. a (1 +- e).
+double orbit_spec::alpha() const {
+  return given == kind::apsides ? apocenter : -0.5 / energy * (1 + eccentricity());
+}
+double orbit_spec::beta() const {
+  return given == kind::apsides ? pericenter : -0.5 / energy * (1 - eccentricity());
+}
+bool orbit_spec::is_circle() const { return alpha() - beta() <= 1e-12 * alpha(); }
+
+void orbit_spec::validate(const std::string& field) const {
+  constexpr const char* ctx = "limited_thrust";
+  if (given == kind::apsides) {
+    require_finite(ctx, field + ".apocenter", apocenter);
+    require_finite(ctx, field + ".pericenter", pericenter);
+    if (!(pericenter > 0)) throw_input_error(ctx, field + ".pericenter", "> 0", pericenter);
+    if (!(pericenter <= apocenter))
+      throw_input_error(ctx, field + ".pericenter",
+                        "<= the apocenter " + format_number(apocenter), pericenter);
+  } else {
+    require_finite(ctx, field + ".energy", energy);
+    require_finite(ctx, field + ".angular_momentum", angular_momentum);
+    if (!(energy < 0)) throw_input_error(ctx, field + ".energy", "< 0 (an elliptic orbit)", energy);
+    if (!(angular_momentum > 0))
+      throw_input_error(ctx, field + ".angular_momentum", "> 0 (prograde)", angular_momentum);
+    // e^2 = 1 + 2 q k^2 >= 0: k at most that of the circle of this energy.
+    const double k_max = std::sqrt(-0.5 / energy);
+    if (!(1 + 2 * energy * angular_momentum * angular_momentum >= -1e-14))
+      throw_input_error(ctx, field + ".angular_momentum",
+                        "<= " + format_number(k_max) + " (the circular orbit of this energy)",
+                        angular_momentum);
+  }
+}
+
+void orbit_transfer_problem::validate() const {
+  constexpr const char* ctx = "limited_thrust";
+  engine.validate();
+  if (initial_state) {
+    const departure_state& s = *initial_state;
+    require_finite(ctx, "initial_state.r", s.r);
+    if (!(s.r > 0)) throw_input_error(ctx, "initial_state.r", "> 0", s.r);
+    require_finite(ctx, "initial_state.theta", s.theta);
+    require_finite(ctx, "initial_state.u_r", s.u_r);
+    require_finite(ctx, "initial_state.u_theta", s.u_theta);
+    if (!(s.u_theta > 0)) throw_input_error(ctx, "initial_state.u_theta", "> 0 (prograde)", s.u_theta);
+    const double energy = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+    if (!(energy < 0))
+      throw_input_error(ctx, "initial_state", "an elliptic orbit (energy < 0)", energy);
+  } else {
+    initial_orbit.validate("initial_orbit");
+  }
+  target_orbit.validate("target_orbit");
+  if (duration) {
+    require_finite(ctx, "duration", *duration);
+    if (!(*duration > 0)) throw_input_error(ctx, "duration", "> 0 or free", *duration);
+  }
+  if (polar_angle) {
+    require_finite(ctx, "polar_angle", *polar_angle);
+    if (!(*polar_angle > 0)) throw_input_error(ctx, "polar_angle", "> 0 or free", *polar_angle);
+  }
+}
+
+// ---- the impulsive limit -----------------------------------------------------------------------
+
+namespace {
+// Speed on a Kepler orbit of semi-major axis sma at radius r (vis-viva, mu = 1).
+double vis_viva(double r, double sma) { return std::sqrt(2 / r - 1 / sma); }
+}  // namespace
+
+double hohmann_delta_v(double r1, double r2) {
+  const double at = 0.5 * (r1 + r2);
+  return std::abs(vis_viva(r1, at) - 1 / std::sqrt(r1)) + std::abs(1 / std::sqrt(r2) - vis_viva(r2, at));
+}
+
+impulsive_transfer apse_to_apse(const orbit_spec& from, const orbit_spec& to) {
+  impulsive_transfer t;
+  // Raise from the departure pericentre to the target apocentre, or lower from the departure
+  // apocentre to the target pericentre.
+  t.raising = to.alpha() > from.beta();
+  t.r_dep = t.raising ? from.beta() : from.alpha();
+  t.r_arr = t.raising ? to.alpha() : to.beta();
+  const double at = 0.5 * (t.r_dep + t.r_arr);
+  const double a_from = 0.5 * (from.alpha() + from.beta()), a_to = 0.5 * (to.alpha() + to.beta());
+  t.dv1 = std::abs(vis_viva(t.r_dep, at) - vis_viva(t.r_dep, a_from));
+  t.dv2 = std::abs(vis_viva(t.r_arr, a_to) - vis_viva(t.r_arr, at));
+  t.transfer_time = std::numbers::pi * at * std::sqrt(at);
+  return t;
+}
+
+Eigen::Vector3d hohmann_primer(double e, double k, double f) {
+  // (7.28): Lambda_t = K = 0, Q0 = 0: Lambda_u_r = P0 sin f, Lambda_u_theta = P0 cos f, and
+  // (7.22) Lambda_z = R0 - Lambda_u_theta; then (7.2) through to_polar.
+  const double P0 = 0.5 * e, R0 = 0.5 * (e * e - 2);
+  orbital_linear_point o;
+  o.z = 1 / k;
+  o.u_r = e * std::sin(f) / k;            // (7.10)
+  o.u_theta = (1 + e * std::cos(f)) / k;  // (7.11)
+  o.mu = 1;
+  o.Lambda_u_r = P0 * std::sin(f);
+  o.Lambda_u_theta = P0 * std::cos(f);
+  o.Lambda_z = R0 - o.Lambda_u_theta;
+  const polar_point p = to_polar(o);
+  return {p.lambda(polar::r), p.lambda(polar::u_r), p.lambda(polar::u_theta)};
+}
+
+// ---- the shooting problem ----------------------------------------------------------------------
+
+namespace {
+
+using system = pmp::extremal_system<polar_model, pmp::ball_set<2>>;
+using z_type = Eigen::Matrix<double, 10, 1>;
+constexpr int n = 5;
+
+// The engine's shooting needs a terminal type only for evaluate(); the equations are ours.
+struct no_terminal {
+  static constexpr int count = 0;
+  static constexpr int parameters = 0;
+  template <class S>
+  Eigen::Matrix<S, 0, 1> operator()(const S&, const Eigen::Matrix<S, 5, 1>&,
+                                    const Eigen::Matrix<S, 0, 1>&) const {
+    return {};
+  }
+};
+
+// Position on an orbit of angular momentum k and eccentricity e at true anomaly f (theta = 0),
+// and its derivative in f: r = k^2 / (1 + e cos f), u_r = e sin f / k, u_theta = (1 + e cos f) / k.
+vec5 orbit_point(double e, double k, double f, vec5* d_df = nullptr) {
+  const double w = 1 + e * std::cos(f);
+  vec5 x;
+  x << k * k / w, 0.0, e * std::sin(f) / k, w / k, 1.0;
+  if (d_df) *d_df << k * k * e * std::sin(f) / (w * w), 0.0, e * std::cos(f) / k, -e * std::sin(f) / k, 0.0;
+  return x;
+}
+
+// What is free and what is fixed, and where each unknown sits in y.
+struct layout {
+  bool circle_departure = false;  // x(a) fixed by a circular initial orbit
+  bool fixed_point = false;       // x(a) fixed by initial_state
+  bool departure_free = false;    // f0 an unknown (elliptic initial orbit, point free)
+  bool circle_target = false;
+  bool angle_fixed = false;
+  bool time_free = false;
+  bool burn_at_departure = false;  // sigma(a) = l1 replaces H = 0 (see the header)
+  int i_ptheta = -1, i_tf = -1, i_f0 = -1, size = 4;
+};
+
+layout layout_of(const orbit_transfer_problem& pb) {
+  layout L;
+  L.fixed_point = pb.initial_state.has_value();
+  L.circle_departure = !L.fixed_point && pb.initial_orbit.is_circle();
+  L.departure_free = !L.fixed_point && !L.circle_departure;
+  L.circle_target = pb.target_orbit.is_circle();
+  L.angle_fixed = pb.polar_angle.has_value();
+  L.time_free = !pb.duration.has_value();
+  L.burn_at_departure = L.time_free && !L.angle_fixed && !L.fixed_point;
+  if (L.angle_fixed) L.i_ptheta = L.size++;
+  if (L.time_free) L.i_tf = L.size++;
+  if (L.departure_free) L.i_f0 = L.size++;
+  return L;
+}
+
+class transfer_shooting {
+ public:
+  transfer_shooting(const orbit_transfer_problem& pb, double a, double l2, double duration,
+                    double angle)
+      : m_pb(pb), m_L(layout_of(pb)), m_a(a), m_l1(1 / pb.engine.c), m_duration(duration),
+        m_angle(angle), m_sys(make_system(pb.engine.c, a, l2)) {
+    m_prop.ode.rtol = m_prop.ode.atol = 1e-12;
+    m_prop.max_switches = 40;
+    m_prop.max_step_fraction = 1.0 / 64;
+  }
+
+  [[nodiscard]] const layout& shape() const { return m_L; }
+  [[nodiscard]] const system& sys() const { return m_sys; }
+  [[nodiscard]] const ode::hybrid_options& propagation() const { return m_prop; }
+  [[nodiscard]] double tf(const Eigen::VectorXd& y) const { return m_L.time_free ? y(m_L.i_tf) : m_duration; }
+  [[nodiscard]] double f0(const Eigen::VectorXd& y) const { return m_L.departure_free ? y(m_L.i_f0) : 0.0; }
+
+  // z(a) and its derivative in y.
+  z_type z0(const Eigen::VectorXd& y, Eigen::Matrix<double, 10, Eigen::Dynamic>* dz = nullptr) const {
+    vec5 x, dx = vec5::Zero();
+    if (m_L.fixed_point) {
+      const departure_state& s = *m_pb.initial_state;
+      x << s.r, s.theta, s.u_r, s.u_theta, 1.0;
+    } else {
+      const orbit_spec& o = m_pb.initial_orbit;
+      x = orbit_point(m_L.circle_departure ? 0.0 : o.eccentricity(), o.k(), f0(y), &dx);
+    }
+    z_type z;
+    z << x, y(0), m_L.angle_fixed ? y(m_L.i_ptheta) : 0.0, y(1), y(2), y(3);
+    if (dz) {
+      dz->setZero(10, m_L.size);
+      (*dz)(n + polar::r, 0) = 1;
+      (*dz)(n + polar::u_r, 1) = 1;
+      (*dz)(n + polar::u_theta, 2) = 1;
+      (*dz)(n + polar::mu, 3) = 1;
+      if (m_L.angle_fixed) (*dz)(n + polar::theta, m_L.i_ptheta) = 1;
+      if (m_L.departure_free) dz->block<5, 1>(0, m_L.i_f0) = dx;
+    }
+    return z;
+  }
+
+  // The shooting equations as functions of (z(a), z(b)) in the final mode.
+  template <class S>
+  Eigen::Matrix<S, Eigen::Dynamic, 1> equations(const Eigen::Matrix<S, 10, 1>& za,
+                                                const Eigen::Matrix<S, 10, 1>& zb, int final_mode) const {
+    Eigen::Matrix<S, Eigen::Dynamic, 1> F(m_L.size);
+    const Eigen::Matrix<S, 5, 1> xb = zb.template head<5>(), pb = zb.template tail<5>();
+    const Eigen::Matrix<S, 5, 1> xa = za.template head<5>(), pa = za.template tail<5>();
+    int k = 0;
+    const orbit_spec& to = m_pb.target_orbit;
+    if (m_L.circle_target) {
+      const double rb = to.alpha();
+      F(k++) = xb(polar::r) - rb;
+      F(k++) = xb(polar::u_r);
+      F(k++) = xb(polar::u_theta) - 1 / std::sqrt(rb);
+    } else {
+      F(k++) = 0.5 * (xb(polar::u_r) * xb(polar::u_r) + xb(polar::u_theta) * xb(polar::u_theta)) -
+               1.0 / xb(polar::r) - to.q();                // (3.14)
+      F(k++) = xb(polar::r) * xb(polar::u_theta) - to.k();  // (3.15)
+      // (3.24), or (3.27) with the angle fixed: H0(b) - lambda_theta u_theta / r = 0.
+      F(k++) = polar_h0(xb, pb) - pb(polar::theta) * xb(polar::u_theta) / xb(polar::r);
+    }
+    F(k++) = pb(polar::mu);  // p_mu(b) = 0: M(b) free, the propellant in the running cost
+    if (m_L.angle_fixed) F(k++) = xb(polar::theta) - xa(polar::theta) - m_angle;  // (3.26)
+    if (m_L.time_free) {
+      if (m_L.burn_at_departure)
+        F(k++) = m_sys.switching(S(0.0), za)(0) - m_l1;
+      else
+        F(k++) = m_sys.hamiltonian(final_mode, S(0.0), zb);  // (3.20) / (3.28)
+    }
+    if (m_L.departure_free)  // (3.23), or (3.27) at a
+      F(k++) = polar_h0(xa, pa) - pa(polar::theta) * xa(polar::u_theta) / xa(polar::r);
+    return F;
+  }
+
+  bool residual(const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
+    const double t_f = tf(y);
+    if (!y.allFinite() || !(t_f > 0)) return false;
+    Eigen::Matrix<double, 10, Eigen::Dynamic> dz0;
+    const z_type za = z0(y, &dz0);
+    if (!(za(polar::r) > 0)) return false;
+    ode::hybrid_options opt = m_prop;
+    opt.stm = J != nullptr;
+    const auto out = ode::propagate(m_sys, m_sys.mode_at(0.0, za), 0.0, za, t_f, opt);
+    if (out.status != ode::status::completed) {
+      // A trial step of the dogleg that spends the whole mass (mu -> infinity) or falls into the
+      // centre: a large residual makes the trust region reject it and shrink, where a failed
+      // evaluation would end the solve. The Jacobian is only asked at accepted points.
+      if (J) return false;
+      F.setConstant(m_L.size, 1e6);
+      return true;
+    }
+    const z_type zb = out.x;
+    if (!J) {
+      F = equations<double>(za, zb, out.final_mode);
+      return F.allFinite();
+    }
+    using ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 20, 1>>;
+    Eigen::Matrix<ad, 10, 1> za_ad, zb_ad;
+    for (int i = 0; i < 10; ++i) {
+      za_ad(i) = ad(za(i), 20, i);
+      zb_ad(i) = ad(zb(i), 20, 10 + i);
+    }
+    const auto Fa = equations<ad>(za_ad, zb_ad, out.final_mode);
+    F.resize(m_L.size);
+    Eigen::MatrixXd dFa(m_L.size, 10), dFb(m_L.size, 10);
+    for (int i = 0; i < m_L.size; ++i) {
+      F(i) = Fa(i).value();
+      const Eigen::Matrix<double, 20, 1> g =
+          Fa(i).derivatives().size() == 20 ? Eigen::Matrix<double, 20, 1>(Fa(i).derivatives())
+                                           : Eigen::Matrix<double, 20, 1>::Zero();
+      dFa.row(i) = g.head<10>().transpose();
+      dFb.row(i) = g.tail<10>().transpose();
+    }
+    Eigen::MatrixXd dzb = out.stm * dz0;
+    if (m_L.time_free) dzb.col(m_L.i_tf) += out.xdot;
+    *J = dFa * dz0 + dFb * dzb;
+    return F.allFinite() && J->allFinite();
+  }
+
+  [[nodiscard]] solve::nonlinear_result solve(const Eigen::VectorXd& y0, const solve::nonlinear_options& o) const {
+    return solve::solve_nonlinear(
+        [this](const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return residual(y, F, J); },
+        y0, o);
+  }
+
+ private:
+  static system make_system(double c, double a, double l2) {
+    polar_model model;
+    model.c = c;
+    return system(model, {pmp::scalar_law(0.0, a, 1 / c, l2, "thrust")}, 0.0);
+  }
+  const orbit_transfer_problem& m_pb;
+  layout m_L;
+  double m_a, m_l1, m_duration, m_angle;
+  system m_sys;
+  ode::hybrid_options m_prop;
+};
+
+// The start from the impulsive transfer at thrust a: y and a summary of it.
+Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin,
+                                const layout& L, impulsive_transfer* imp_out) {
+  const double c = pb.engine.c;
+  orbit_spec from = pb.initial_orbit;
+  if (pb.initial_state) {  // the osculating orbit of the fixed point
+    const departure_state& s = *pb.initial_state;
+    const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+    from = orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
+  }
+  const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
+  if (imp_out) *imp_out = imp;
+  // The impulses inflated by `margin`: finite burns lose delta-v to gravity, and with the exact
+  // impulsive values the switching function only touches its threshold at the second apse (the
+  // impulsive extremal is the limit), so that the second burn would be missed.
+  const double m1 = std::exp(-(1 + margin) * imp.dv1 / c);
+  const double mf = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
+  const double t1 = (1 - m1) * c / a, t2 = (m1 - mf) * c / a;  // burn durations (1/mu linear)
+  const double at = 0.5 * (imp.r_dep + imp.r_arr);
+  const double et = std::abs(imp.r_arr - imp.r_dep) / (imp.r_arr + imp.r_dep);
+  const double kt = std::sqrt(2 * imp.r_dep * imp.r_arr / (imp.r_dep + imp.r_arr));
+  // The impulse's multipliers (the primer at the apse of the transfer ellipse), with the state of
+  // the departure orbit there, carried back along the departure orbit by half the first burn's
+  // duration (integrate_coast): the burn starts there, centred on the impulse.
+  const double f_dep = imp.raising ? 0.0 : std::numbers::pi;
+  Eigen::Vector3d lam = hohmann_primer(et, kt, f_dep);
+  if (!imp.raising) lam = -lam;
+  lam *= mf / c;  // |p_u| = M(b) / c at the impulse, p_mu = 1 - M(b) there: sigma = l1
+  const double e0 = from.eccentricity(), k0 = from.k();
+  polar_point apse;
+  apse.x = orbit_point(e0, k0, f_dep);
+  apse.lambda << lam(0), 0.0, lam(1), lam(2), 1 - mf;
+  apse.H = 0.0;
+  const polar_point start = integrate_coast(apse, -0.5 * t1, 1e-12).point;
+  lam << start.lambda(polar::r), start.lambda(polar::u_r), start.lambda(polar::u_theta);
+  // sigma = l1 at the start of the burn: the scale of the velocity multipliers.
+  lam *= (mf / c) / lam.tail<2>().norm();
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(L.size);
+  y << lam(0), lam(1), lam(2), 1 - mf, Eigen::VectorXd::Zero(L.size - 4);
+  if (L.angle_fixed) y(L.i_ptheta) = 0.0;
+  if (L.time_free) y(L.i_tf) = 0.5 * (t1 + t2) + std::numbers::pi * at * std::sqrt(at);
+  if (L.departure_free) {
+    // The true anomaly of that start on the departure orbit.
+    const double ecos = start.x(polar::u_theta) * k0 - 1, esin = start.x(polar::u_r) * k0;
+    double f0 = std::atan2(esin, ecos);
+    if (f0 > f_dep + std::numbers::pi) f0 -= 2 * std::numbers::pi;
+    y(L.i_f0) = f0;
+  }
+  return y;
+}
+
+// The acceleration at which the first burn of the impulsive start spans one radian.
+double start_thrust(const orbit_transfer_problem& pb) {
+  orbit_spec from = pb.initial_orbit;
+  if (pb.initial_state) {
+    const departure_state& s = *pb.initial_state;
+    const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+    from = orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
+  }
+  const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
+  const double omega = from.k() / (imp.r_dep * imp.r_dep);
+  return (1 - std::exp(-imp.dv1 / pb.engine.c)) * pb.engine.c * omega;
+}
+
+}  // namespace
+
+orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem) {
+  problem.validate();
+  const auto start = std::chrono::steady_clock::now();
+  orbit_transfer_solution out;
+  solve::summary& sum = out.summary;
+  auto finish = [&](solve::status st, std::string reason) {
+    sum.status = st;
+    sum.reason = std::move(reason);
+    sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  };
+  const double a = problem.engine.a, c = problem.engine.c;
+  auto count = [&](const solve::nonlinear_result& r) {
+    sum.iterations += r.iterations;
+    sum.evaluations += r.evaluations;
+    return r;
+  };
+  solve::nonlinear_options nl;
+  nl.tolerance = 1e-10;
+  nl.max_iterations = 40;
+  auto ok = [](const solve::nonlinear_result& r) {
+    return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-10;
+  };
+
+  // Stage 1: the free problem (angle and duration free) from the impulsive start; a fixed angle
+  // or duration afterwards by continuation from the free solution's values.
+  orbit_transfer_problem free_pb = problem;
+  free_pb.duration.reset();
+  free_pb.polar_angle.reset();
+  const layout Lf = layout_of(free_pb);
+  impulsive_transfer imp;
+  Eigen::VectorXd y;
+  solve::nonlinear_result r;
+  constexpr std::array<double, 4> margins{0.02, 0.05, 0.1, 0.01};
+  for (const double margin : margins) {
+    y = impulsive_start(free_pb, a, margin, Lf, &imp);
+    const transfer_shooting sh(free_pb, a, 0.0, 0.0, 0.0);
+    r = count(sh.solve(y, nl));
+    if (ok(r)) {
+      out.stages.push_back("bang-bang from the impulsive start (delta-v margin " + format_number(margin) +
+                           "): " + std::to_string(r.iterations) + " iterations");
+      break;
+    }
+  }
+  out.impulsive_delta_v = imp.dv1 + imp.dv2;
+  if (!ok(r)) {
+    // Thrust homotopy from the acceleration a0 at which the first burn spans about one radian of
+    // the departure orbit: there the switching windows are wide, the impulsive start lies in the
+    // basin of the bang-bang shooting, and the burns keep their number along the path in a
+    // (they shorten like 1 / a).
+    const double a0 = start_thrust(free_pb);
+    solve::nonlinear_result r0;
+    for (const double margin : margins) {
+      r0 = count(transfer_shooting(free_pb, a0, 0.0, 0.0, 0.0).solve(impulsive_start(free_pb, a0, margin, Lf, nullptr), nl));
+      if (ok(r0)) break;
+    }
+    if (!ok(r0))
+      return finish(solve::status::not_converged,
+                    "the impulsive start did not converge at a = " + format_number(a) + " nor at a = " +
+                        format_number(a0));
+    auto at_a = [&](double lambda, const Eigen::VectorXd& guess) {
+      return count(transfer_shooting(free_pb, a0 * std::pow(a / a0, lambda), 0.0, 0.0, 0.0).solve(guess, nl));
+    };
+    solve::continuation_options co;
+    co.max_steps = 40;
+    const auto cp = solve::continue_path(at_a, 0.0, 1.0, r0.y, co);
+    sum.continuation_steps += cp.steps;
+    if (!cp.success)
+      return finish(solve::status::not_converged,
+                    "thrust homotopy from a = " + format_number(a0) + " stopped at a = " +
+                        format_number(a0 * std::pow(a / a0, cp.lambda)));
+    r = cp.last;
+    r.y = cp.y;
+    out.stages.push_back("impulsive start at a = " + format_number(a0) + ", thrust homotopy to a = " +
+                         format_number(a) + ": " + std::to_string(cp.steps) + " steps");
+  }
+  y = r.y;
+  // With the duration free, a final coast lies on the target orbit (energy and angular momentum
+  // are constant on it, as are p_mu and H0): the extremals ending anywhere along it are
+  // equivalent, and the solve may stop on one of them. The transfer ends at the last cutoff.
+  auto drop_final_coast = [&](const orbit_transfer_problem& pb, Eigen::VectorXd& yy, const layout& LL) {
+    if (!LL.time_free) return;
+    const transfer_shooting sh(pb, a, 0.0, 0.0, pb.polar_angle.value_or(0.0));
+    const z_type za = sh.z0(yy);
+    const auto pr = ode::propagate(sh.sys(), sh.sys().mode_at(0.0, za), 0.0, za, sh.tf(yy), sh.propagation());
+    if (pr.switches.empty()) return;
+    double mag = 0.0;
+    sh.sys().control(pr.final_mode, sh.tf(yy), pr.x, &mag);
+    if (mag > 0.0) return;
+    Eigen::VectorXd yt = yy;
+    yt(LL.i_tf) = pr.switches.back().t;
+    const auto rt = count(sh.solve(yt, nl));
+    if (ok(rt)) {
+      yy = rt.y;
+      out.stages.push_back("final coast on the target orbit dropped (" +
+                           format_number(sh.tf(r.y) - pr.switches.back().t) + ")");
+    }
+  };
+  drop_final_coast(free_pb, y, Lf);
+
+  // Stage 2: a fixed angle and/or duration, by continuation from the free solution's values.
+  const layout L = layout_of(problem);
+  double T_req = 0.0, angle_req = 0.0;
+  if (problem.duration || problem.polar_angle) {
+    const transfer_shooting sh_free(free_pb, a, 0.0, 0.0, 0.0);
+    const z_type za = sh_free.z0(y);
+    ode::hybrid_options o = sh_free.propagation();
+    const auto prop = ode::propagate(sh_free.sys(), sh_free.sys().mode_at(0.0, za), 0.0, za, sh_free.tf(y), o);
+    const double T0 = sh_free.tf(y), angle0 = prop.x(polar::theta) - za(polar::theta);
+    T_req = problem.duration.value_or(T0);
+    angle_req = problem.polar_angle.value_or(angle0);
+    // The unknowns of the constrained problem from the free solution.
+    Eigen::VectorXd y1 = Eigen::VectorXd::Zero(L.size);
+    y1.head<4>() = y.head<4>();
+    if (L.time_free) y1(L.i_tf) = T0;
+    if (L.departure_free) y1(L.i_f0) = y(Lf.i_f0);
+    auto at_l = [&](double lambda, const Eigen::VectorXd& guess) {
+      const double T = T0 + lambda * (T_req - T0), ang = angle0 + lambda * (angle_req - angle0);
+      return count(transfer_shooting(problem, a, 0.0, T, ang).solve(guess, nl));
+    };
+    // The first member is the free solution itself, up to the gauge of the free-problem
+    // equations; solve it first.
+    const auto r1 = at_l(0.0, y1);
+    if (!ok(r1))
+      return finish(solve::status::not_converged, "the free solution does not restart the constrained problem");
+    const auto cp = solve::continue_path(at_l, 0.0, 1.0, r1.y);
+    sum.continuation_steps += cp.steps;
+    if (!cp.success)
+      return finish(solve::status::not_converged,
+                    "continuation to the requested duration / angle stopped at " + format_number(cp.lambda));
+    y = cp.y;
+    out.stages.push_back("continuation to the requested duration / angle: " + std::to_string(cp.steps) + " steps");
+  }
+
+  // The solution with its evidence.
+  const transfer_shooting fin(problem, a, 0.0, T_req, angle_req);
+  Eigen::VectorXd F;
+  if (!fin.residual(y, F, nullptr))
+    return finish(solve::status::not_converged, "the final propagation failed");
+  const z_type za = fin.z0(y);
+  solve::boundary_data<n> bc;
+  bc.x0 = za.head<5>();
+  bc.tf = fin.tf(y);
+  const solve::shooting<system, no_terminal> ev(fin.sys(), no_terminal{}, bc, fin.propagation());
+  out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
+  out.x0 = za.head<5>();
+  out.costate0 = za.tail<5>();
+  out.duration = bc.tf;
+  out.departure_true_anomaly = fin.f0(y);
+  const z_type zb = out.extremal.flow.x;
+  out.polar_angle = zb(polar::theta) - za(polar::theta);
+  out.final_mass = 1 / zb(polar::mu);
+  out.cost = 1 - out.final_mass;
+  out.delta_v = c * std::log(zb(polar::mu));
+  // Burns and switches from the modes of the segments (the throttle applied).
+  const auto& segs = out.extremal.flow.segments;
+  for (const auto& sw : out.extremal.switches) out.switch_times.push_back(sw.t);
+  for (const auto& seg : segs) {
+    if (seg.trajectory.steps().empty()) continue;
+    double mag = 0.0;
+    const z_type z_begin = seg.trajectory.steps().front().x;
+    fin.sys().control(seg.mode, seg.trajectory.t_begin(), z_begin, &mag);
+    if (!(mag > 0.0) || seg.trajectory.t_end() <= seg.trajectory.t_begin()) continue;
+    const z_type z_end = seg.trajectory.x_end();
+    burn b{seg.trajectory.t_begin(), seg.trajectory.t_end(),
+           c * std::log(z_end(polar::mu) / z_begin(polar::mu))};
+    if (!out.burns.empty() && std::abs(out.burns.back().end - b.start) < 1e-14) {
+      out.burns.back().end = b.end;  // one burn split by a step-size boundary
+      out.burns.back().delta_v += b.delta_v;
+    } else {
+      out.burns.push_back(b);
+    }
+  }
+  transfer_checks& ch = out.checks;
+  ch.boundary_residuals = F;
+  ch.hamiltonian = out.extremal.hamiltonian;
+  ch.hamiltonian_drift = out.extremal.hamiltonian_drift;
+  ch.lambda_theta = za(n + polar::theta);
+  ch.max_condition_violation = out.extremal.max_condition_violation;
+  ch.switching_residual = out.extremal.switching_residual;
+  ch.departure_switching = fin.sys().switching(0.0, za)(0) - 1 / c;
+  sum.residual_norm = F.norm();
+  sum.hamiltonian_drift = ch.hamiltonian_drift;
+  sum.max_condition_violation = ch.max_condition_violation;
+  sum.switching_residual = ch.switching_residual;
+  if (!(sum.residual_norm <= 1e-9))
+    return finish(solve::status::not_converged, "boundary residual " + format_number(sum.residual_norm));
+  if (out.burns.empty()) return finish(solve::status::not_converged, "the extremal found has no burn");
+  if (L.time_free && !(std::abs(ch.hamiltonian) <= 1e-8))
+    return finish(solve::status::not_converged,
+                  "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");
+  return finish(solve::status::optimal, "indirect shooting from the impulsive two-burn start");
+}
+
+std::vector<high_thrust_row> high_thrust_table(const orbit_transfer_problem& problem,
+                                               const std::vector<double>& a_values) {
+  std::vector<high_thrust_row> rows;
+  for (const double a : a_values) {
+    orbit_transfer_problem p = problem;
+    p.engine.a = a;
+    const auto s = solve_orbit_transfer(p);
+    rows.push_back({a, s.summary.status, s.delta_v, s.final_mass, static_cast<int>(s.burns.size()), s.duration});
+  }
+  return rows;
+}
+
+}  // namespace primer::thrust

@@ -1,0 +1,370 @@
+// Minimum-fuel limited-thrust transfers between coplanar orbits (thrust/orbit_transfer.hpp), each
+// against an independent computation: the found control integrated again by RKF78 on the
+// equations of motion (3.7) written out here, the coasts against the closed form of seed
+// section 7 (coast.hpp), the impulsive bound by vis-viva, feasible perturbations of the found
+// steering (terminal conditions restored by Newton on the switch times, no costate used) that
+// must burn longer, and the seed's transversality conditions evaluated from their definitions.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "primer/ode/integrator.hpp"
+#include "primer/thrust/coast.hpp"
+#include "primer/thrust/orbit_transfer.hpp"
+#include "support/errors.hpp"
+#include "support/tolerance.hpp"
+
+namespace {
+
+using namespace primer;
+using namespace primer::thrust;
+using primer::test::near;
+using vec5 = Eigen::Matrix<double, 5, 1>;
+constexpr double pi = std::numbers::pi;
+
+// Hohmann between circles r1 < r2 by vis-viva, written out independently of the library.
+double hohmann(double r1, double r2) {
+  const double v1 = 1 / std::sqrt(r1), v2 = 1 / std::sqrt(r2);
+  const double vp = std::sqrt(2 / r1 - 2 / (r1 + r2)), va = std::sqrt(2 / r2 - 2 / (r1 + r2));
+  return (vp - v1) + (v2 - va);
+}
+
+orbit_transfer_problem circles(double a) {
+  orbit_transfer_problem p;
+  p.engine = {a, 1.0};
+  p.initial_orbit = orbit_spec::circle(1.0);
+  p.target_orbit = orbit_spec::circle(1.5);
+  return p;
+}
+
+const orbit_transfer_solution& circle_solution() {
+  static const orbit_transfer_solution s = solve_orbit_transfer(circles(0.1));
+  return s;
+}
+
+// The state and costate of a solution at t (z = [x; p]).
+Eigen::Matrix<double, 10, 1> at(const orbit_transfer_solution& s, double t) {
+  return s.extremal.flow.state(std::clamp(t, 0.0, s.duration));
+}
+
+// The thrust direction of the solution at t: the primer (p_u_r, p_u_theta) / |.|, eq. (3.4).
+Eigen::Vector2d direction(const orbit_transfer_solution& s, double t, double dpsi = 0.0) {
+  const auto z = at(s, t);
+  const double psi = std::atan2(z(5 + polar::u_r), z(5 + polar::u_theta)) + dpsi;
+  return {std::sin(psi), std::cos(psi)};
+}
+
+// Equations of motion (3.7) with full thrust along `dir` (or coasting), integrated by RKF78.
+template <class Dir>
+vec5 fly(vec5 x, double t0, double t1, bool thrust, double a, double c, Dir&& dir) {
+  if (t1 <= t0) return x;
+  auto rhs = [&](double t, const vec5& y, vec5& dy) {
+    const double r = y(0), ur = y(2), ut = y(3), mu = y(4);
+    const Eigen::Vector2d d = thrust ? Eigen::Vector2d(dir(t)) : Eigen::Vector2d::Zero();
+    dy << ur, ut / r, ut * ut / r - 1 / (r * r) + mu * a * d(0), -ur * ut / r + mu * a * d(1),
+        thrust ? mu * mu * a / c : 0.0;
+  };
+  ode::options o;
+  o.rtol = o.atol = 1e-13;
+  return ode::integrate<5>(rhs, t0, x, t1, o).x;
+}
+
+// Flies the solution's burns with steering dir(t) and burn intervals `times` (start, end pairs).
+template <class Dir>
+vec5 fly_program(const orbit_transfer_solution& s, const std::vector<double>& times, double a,
+                 double c, Dir&& dir) {
+  vec5 x = s.x0;
+  double t = 0.0;
+  for (std::size_t k = 0; k + 1 < times.size(); k += 2) {
+    x = fly(x, t, times[k], false, a, c, dir);
+    x = fly(x, times[k], times[k + 1], true, a, c, dir);
+    t = times[k + 1];
+  }
+  return x;
+}
+
+std::vector<double> burn_times(const orbit_transfer_solution& s) {
+  std::vector<double> t;
+  for (const auto& b : s.burns) {
+    t.push_back(b.start);
+    t.push_back(b.end);
+  }
+  return t;
+}
+
+void expect_pmp_checks(const orbit_transfer_solution& s) {
+  EXPECT_LE(s.summary.residual_norm, 1e-9);
+  EXPECT_LE(s.checks.hamiltonian_drift, 1e-10);
+  EXPECT_LE(s.checks.max_condition_violation, 1e-12);
+  EXPECT_LE(s.checks.switching_residual, 1e-9);
+}
+
+// Circle to circle: the solver finds by itself two burns separated by a coast, with the PMP
+// evidence; the seed's switching function Hbar_1 (3.5), evaluated here from the multipliers
+// (Mayer lambda_mu = p_mu - 1/mu^2, see the header), has the sign of the throttle (3.6) at every
+// sampled point, and vanishes at the switches.
+TEST(OrbitTransfer, CircleToCircleFindsThrustCoastThrust) {
+  const auto& s = circle_solution();
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  ASSERT_EQ(s.burns.size(), 2u);
+  EXPECT_EQ(s.burns[0].start, 0.0);
+  // The coast between is about half the transfer ellipse's period (pi * 1.25^1.5 = 4.39).
+  EXPECT_GT(s.burns[1].start - s.burns[0].end, 3.0);
+  EXPECT_EQ(s.switch_times.size(), 2u);
+  expect_pmp_checks(s);
+  EXPECT_LE(std::abs(s.checks.hamiltonian), 1e-9);  // duration free (3.21)
+  EXPECT_EQ(s.checks.lambda_theta, 0.0);            // angle free (3.19)
+  // delta-v of the burns adds up to c ln(M0 / Mf).
+  EXPECT_TRUE(near(s.burns[0].delta_v + s.burns[1].delta_v, s.delta_v, 1e-12));
+  EXPECT_TRUE(near(s.delta_v, -std::log(s.final_mass), 1e-12));  // c = 1
+  const double c = 1.0;
+  int on = 0, off = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = s.duration * k / 400;
+    const auto z = at(s, t);
+    vec5 x = z.head<5>(), lam = z.tail<5>();
+    lam(polar::mu) -= 1 / (x(polar::mu) * x(polar::mu));
+    const double h1 = polar_h1_max(x, lam, c);
+    bool burning = false;
+    for (const auto& b : s.burns) burning = burning || (t > b.start && t < b.end);
+    if (std::abs(h1) < 1e-9) continue;
+    EXPECT_EQ(burning, h1 > 0) << "t = " << t << " Hbar_1 = " << h1;
+    (burning ? on : off)++;
+  }
+  EXPECT_GT(on, 20);
+  EXPECT_GT(off, 200);
+  for (const double ts : s.switch_times) {
+    const auto z = at(s, ts);
+    vec5 x = z.head<5>(), lam = z.tail<5>();
+    lam(polar::mu) -= 1 / (x(polar::mu) * x(polar::mu));
+    EXPECT_LE(std::abs(polar_h1_max(x, lam, c)), 1e-9) << ts;
+  }
+}
+
+// The found control flown again: thrust along the primer during the burns, eq. (3.4), on the
+// equations of motion integrated here; the target circle is reached.
+TEST(OrbitTransfer, FoundControlReachesTheTargetWhenIntegratedIndependently) {
+  const auto& s = circle_solution();
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  const vec5 x = fly_program(s, burn_times(s), 0.1, 1.0, [&](double t) { return direction(s, t); });
+  EXPECT_LE(std::abs(x(polar::r) - 1.5), 1e-8);
+  EXPECT_LE(std::abs(x(polar::u_r)), 1e-8);
+  EXPECT_LE(std::abs(x(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-8);
+  EXPECT_TRUE(near(1 / x(polar::mu), s.final_mass, 1e-10));
+  // Mass: 1/mu falls linearly at a / c while burning.
+  const double burning = s.burns[0].end - s.burns[0].start + s.burns[1].end - s.burns[1].start;
+  EXPECT_TRUE(near(s.final_mass, 1 - 0.1 * burning, 1e-12));
+}
+
+// The coast between the burns against the closed-form coast of seed section 7 (coast.hpp),
+// state and multipliers.
+TEST(OrbitTransfer, CoastArcMatchesTheClosedFormCoast) {
+  const auto& s = circle_solution();
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  const double t0 = s.burns[0].end, t1 = s.burns[1].start;
+  polar_point p;
+  p.t = t0;
+  const auto z0 = at(s, t0);
+  p.x = z0.head<5>();
+  p.lambda = z0.tail<5>();
+  p.H = s.checks.hamiltonian;
+  const polar_point q = coast_at(coast_elements_of(p), t1);
+  const auto z1 = at(s, t1);
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(q.x(k), z1(k), 1e-9) << k;
+    EXPECT_NEAR(q.lambda(k), z1(5 + k), 1e-9) << k;
+  }
+}
+
+// The primer of the impulsive start, eq. (7.28) with P0 = e/2, R0 = (e^2 - 2)/2: horizontal and of
+// unit length at both apses, shorter between, and the closed form agrees with a numerical coast.
+TEST(OrbitTransfer, HohmannPrimerClosedForm) {
+  const double r1 = 1.0, r2 = 1.5, e = (r2 - r1) / (r2 + r1), k = std::sqrt(2 * r1 * r2 / (r1 + r2));
+  for (const double f : {0.0, pi}) {
+    const Eigen::Vector3d l = hohmann_primer(e, k, f);
+    EXPECT_NEAR(l(1), 0.0, 1e-15);
+    EXPECT_NEAR(l(2), 1.0, 1e-15);
+  }
+  for (int i = 1; i < 20; ++i) EXPECT_LT(hohmann_primer(e, k, pi * i / 20).tail<2>().norm(), 1.0);
+  polar_point p;
+  p.x << r1, 0, 0, k / r1, 1;
+  const Eigen::Vector3d l0 = hohmann_primer(e, k, 0.0);
+  p.lambda << l0(0), 0, l0(1), l0(2), 0;
+  EXPECT_NEAR(polar_h0(p.x, p.lambda), 0.0, 1e-15);  // H = 0: duration free
+  const double half = pi * std::pow(0.5 * (r1 + r2), 1.5);
+  const auto n = integrate_coast(p, half);
+  const Eigen::Vector3d lpi = hohmann_primer(e, k, pi);
+  EXPECT_NEAR(n.point.x(polar::r), r2, 1e-12);
+  EXPECT_NEAR(n.point.lambda(polar::r), lpi(0), 1e-11);
+  EXPECT_NEAR(n.point.lambda(polar::u_r), lpi(1), 1e-11);
+  EXPECT_NEAR(n.point.lambda(polar::u_theta), lpi(2), 1e-11);
+  EXPECT_TRUE(near(hohmann_delta_v(r1, r2), hohmann(r1, r2), 1e-14));
+}
+
+// The high-thrust limit: delta-v falls with a towards Hohmann's and never below it.
+TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
+  const double dv_h = hohmann(1.0, 1.5);
+  const auto rows = high_thrust_table(circles(0.1), {0.05, 0.2, 1.0});
+  double previous = 1e9;
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.status, solve::status::optimal) << row.a;
+    EXPECT_EQ(row.burns, 2) << row.a;
+    EXPECT_GT(row.delta_v, dv_h) << row.a;
+    EXPECT_LT(row.delta_v, previous) << row.a;
+    previous = row.delta_v;
+  }
+  // The gap shrinks about like 1/a^2 (burn arcs ~ 1/a, loss ~ arc^2): at a = 1 under 1e-5.
+  EXPECT_LT(rows.back().delta_v - dv_h, 1e-5);
+  EXPECT_GT(rows.front().delta_v - dv_h, 1e-4);
+}
+
+// Feasible neighbours of the found control: the steering angle perturbed by a smooth bump on one
+// burn, the terminal circle restored by Newton on the three free switch times (end of burn 1,
+// start and end of burn 2; finite-difference Jacobian), flown on the equations of motion above.
+// Each neighbour burns longer (the final mass is 1 - (a/c) x burn time), and by a second-order
+// amount.
+TEST(OrbitTransfer, FeasibleNeighboursBurnLonger) {
+  const auto& s = circle_solution();
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  const double a = 0.1, c = 1.0, rb = 1.5;
+  const std::vector<double> t_opt = burn_times(s);
+  const double burn_opt = t_opt[1] - t_opt[0] + t_opt[3] - t_opt[2];
+  for (const int which : {0, 1}) {
+    double increase[2];
+    for (const double delta : {0.05, -0.05}) {
+      const double ws = t_opt[2 * which], we = t_opt[2 * which + 1];
+      auto dir = [&](double t) {
+        const double bump = (t > ws && t < we) ? delta * std::sin(pi * (t - ws) / (we - ws)) : 0.0;
+        return direction(s, t, bump);
+      };
+      auto miss = [&](const Eigen::Vector3d& v) {
+        const vec5 x = fly_program(s, {0.0, v(0), v(1), v(2)}, a, c, dir);
+        return Eigen::Vector3d(x(polar::r) - rb, x(polar::u_r), x(polar::u_theta) - 1 / std::sqrt(rb));
+      };
+      Eigen::Vector3d v(t_opt[1], t_opt[2], t_opt[3]);
+      for (int it = 0; it < 8; ++it) {
+        const Eigen::Vector3d m = miss(v);
+        if (m.norm() < 1e-10) break;
+        Eigen::Matrix3d J;
+        for (int j = 0; j < 3; ++j) {
+          Eigen::Vector3d vp = v;
+          vp(j) += 1e-6;  // above the integrator's noise (~1e-12 in the miss)
+          J.col(j) = (miss(vp) - m) / 1e-6;
+        }
+        v -= J.partialPivLu().solve(m);
+      }
+      ASSERT_LT(miss(v).norm(), 1e-8) << which << " " << delta;
+      const double burn = v(0) + v(2) - v(1);
+      std::printf("bump %g on burn %d: burn time +%.3e\n", delta, which + 1, burn - burn_opt);
+      EXPECT_GT(burn - burn_opt, 1e-6) << "burn " << which << " bump " << delta;
+      EXPECT_LT(burn - burn_opt, 1e-2) << "burn " << which << " bump " << delta;
+      increase[delta > 0 ? 0 : 1] = burn - burn_opt;
+    }
+    // Stationary: the increase is even in the bump's sign (no first-order term).
+    EXPECT_LT(std::abs(increase[0] - increase[1]), 0.05 * increase[0]) << which;
+  }
+}
+
+// An elliptic target given by apocenter and pericenter, and the same orbit by energy and angular
+// momentum (3.12)-(3.13): the same solution; the arrival conditions (3.14)-(3.15) met by the
+// independently flown control, and the transversality condition (3.24) H0(b) = 0 evaluated as the
+// determinant of [lambda; grad c3; grad c4] from its definition.
+TEST(OrbitTransfer, EllipticTarget) {
+  orbit_transfer_problem p = circles(0.1);
+  p.target_orbit = orbit_spec::apsides(1.8, 1.4);
+  const auto s = solve_orbit_transfer(p);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  EXPECT_EQ(s.burns.size(), 2u);
+  expect_pmp_checks(s);
+  const double q = -1 / 3.2, k = std::sqrt(2 * 1.8 * 1.4 / 3.2);
+  const vec5 x = fly_program(s, burn_times(s), 0.1, 1.0, [&](double t) { return direction(s, t); });
+  EXPECT_NEAR(0.5 * (x(2) * x(2) + x(3) * x(3)) - 1 / x(0), q, 1e-8);
+  EXPECT_NEAR(x(0) * x(3), k, 1e-8);
+  const auto zb = at(s, s.duration);
+  Eigen::Matrix3d M;
+  M << zb(5 + polar::r), zb(5 + polar::u_r), zb(5 + polar::u_theta),  // lambda
+      1 / (zb(0) * zb(0)), zb(2), zb(3),                                // grad c3 in (r, u_r, u_theta)
+      zb(3), 0, zb(0);                                                  // grad c4
+  EXPECT_NEAR(M.determinant(), 0.0, 1e-10);
+  // Apocenter raised at the second burn: arrival near the target's apocenter.
+  EXPECT_NEAR(zb(0), 1.8, 0.05);
+  orbit_transfer_problem p2 = p;
+  p2.target_orbit = orbit_spec::from_energy_momentum(q, k);
+  const auto s2 = solve_orbit_transfer(p2);
+  ASSERT_EQ(s2.summary.status, solve::status::optimal) << s2.summary.reason;
+  EXPECT_TRUE(near(s2.final_mass, s.final_mass, 1e-10));
+}
+
+// Departure point free on an elliptic orbit: (3.23) H0(a) = 0 holds at the departure point found,
+// the first burn is around the departure pericentre, and the flown control reaches the circle.
+TEST(OrbitTransfer, EllipticDepartureWithFreePoint) {
+  orbit_transfer_problem p = circles(0.1);
+  p.initial_orbit = orbit_spec::apsides(1.2, 1.0);
+  p.target_orbit = orbit_spec::circle(1.6);
+  const auto s = solve_orbit_transfer(p);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  EXPECT_EQ(s.burns.size(), 2u);
+  expect_pmp_checks(s);
+  const auto za = at(s, 0.0);
+  EXPECT_NEAR(polar_h0(vec5(za.head<5>()), vec5(za.tail<5>())), 0.0, 1e-10);
+  EXPECT_LT(s.departure_true_anomaly, 0.0);
+  EXPECT_GT(s.departure_true_anomaly, -pi / 2);
+  const vec5 x = fly_program(s, burn_times(s), 0.1, 1.0, [&](double t) { return direction(s, t); });
+  EXPECT_NEAR(x(0), 1.6, 1e-8);
+  EXPECT_NEAR(x(2), 0.0, 1e-8);
+  // Less fuel than from the circle of the departure pericentre (it starts with more energy).
+  orbit_transfer_problem pc = p;
+  pc.initial_orbit = orbit_spec::circle(1.0);
+  EXPECT_GT(s.final_mass, solve_orbit_transfer(pc).final_mass);
+}
+
+// A prescribed duration (3.28) or polar angle (3.26) other than the free optimum's costs fuel,
+// and is met; H or lambda_theta is then a nonzero constant.
+TEST(OrbitTransfer, FixedDurationAndAngleCostMore) {
+  const auto& free = circle_solution();
+  ASSERT_EQ(free.summary.status, solve::status::optimal) << free.summary.reason;
+  orbit_transfer_problem p = circles(0.1);
+  p.duration = 0.95 * free.duration;
+  const auto st = solve_orbit_transfer(p);
+  ASSERT_EQ(st.summary.status, solve::status::optimal) << st.summary.reason;
+  EXPECT_TRUE(near(st.duration, 0.95 * free.duration, 1e-14));
+  EXPECT_LT(st.final_mass, free.final_mass);
+  EXPECT_GT(std::abs(st.checks.hamiltonian), 1e-6);
+  expect_pmp_checks(st);
+  orbit_transfer_problem pa = circles(0.1);
+  pa.polar_angle = free.polar_angle - 0.2;
+  const auto sa = solve_orbit_transfer(pa);
+  ASSERT_EQ(sa.summary.status, solve::status::optimal) << sa.summary.reason;
+  EXPECT_NEAR(sa.polar_angle, free.polar_angle - 0.2, 1e-9);
+  EXPECT_LT(sa.final_mass, free.final_mass);
+  EXPECT_GT(std::abs(sa.checks.lambda_theta), 1e-6);
+  EXPECT_LE(std::abs(sa.checks.hamiltonian), 1e-9);
+  expect_pmp_checks(sa);
+}
+
+TEST(OrbitTransfer, BadInputNamesTheField) {
+  using primer::test::input_error_message;
+  orbit_transfer_problem p = circles(0.0);
+  EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); }).find("'a' must be > 0, got 0"),
+            std::string::npos);
+  p = circles(0.1);
+  p.target_orbit = orbit_spec::apsides(1.2, 1.5);
+  EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); })
+                .find("'target_orbit.pericenter' must be <= the apocenter 1.2, got 1.5"),
+            std::string::npos);
+  p = circles(0.1);
+  p.initial_orbit = orbit_spec::from_energy_momentum(std::nan(""), 1.0);
+  EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); }).find("initial_orbit.energy"),
+            std::string::npos);
+  p = circles(0.1);
+  p.duration = -1.0;
+  EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); }).find("'duration'"), std::string::npos);
+  p = circles(0.1);
+  p.engine.c = std::nan("");
+  EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); }).find("'c'"), std::string::npos);
+}
+
+}  // namespace
