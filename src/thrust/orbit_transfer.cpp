@@ -552,7 +552,10 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   out.delta_v = c * std::log(zb(polar::mu));
   // Burns and switches from the modes of the segments (the throttle applied).
   const auto& segs = out.extremal.flow.segments;
-  for (const auto& sw : out.extremal.switches) out.switch_times.push_back(sw.t);
+  // A switch found at the very end (the last cutoff where the duration was cut to it) is the end
+  // of the transfer, not a switch.
+  for (const auto& sw : out.extremal.switches)
+    if (sw.t < bc.tf - 1e-9 * (1 + bc.tf)) out.switch_times.push_back(sw.t);
   for (const auto& seg : segs) {
     if (seg.trajectory.steps().empty()) continue;
     double mag = 0.0;

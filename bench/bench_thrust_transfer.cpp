@@ -1,0 +1,32 @@
+// Limited thrust (seed 002): a minimum-fuel thrust-coast-thrust transfer between the circles
+// r = 1 and r = 1.5 (a = 0.1, c = 1), solved with the automatic start (impulsive apse-to-apse
+// transfer, its closed-form primer, bang-bang shooting with the burns found from the switching
+// events). Target: <= 20 ms per solve. Counters: burns found, delta-v, and the solve's own
+// breakdown (Newton iterations, shooting evaluations).
+#include <benchmark/benchmark.h>
+
+#include "primer/thrust/orbit_transfer.hpp"
+
+namespace {
+
+using namespace primer::thrust;
+
+void bm_thrust_coast_thrust(benchmark::State& state) {
+  orbit_transfer_problem p;
+  p.engine = {0.1, 1.0};
+  p.initial_orbit = orbit_spec::circle(1.0);
+  p.target_orbit = orbit_spec::circle(1.5);
+  orbit_transfer_solution s;
+  for (auto _ : state) {
+    s = solve_orbit_transfer(p);
+    benchmark::DoNotOptimize(s.final_mass);
+  }
+  state.counters["burns"] = static_cast<double>(s.burns.size());
+  state.counters["delta_v"] = s.delta_v;
+  state.counters["iterations"] = s.summary.iterations;
+  state.counters["evaluations"] = s.summary.evaluations;
+  state.counters["optimal"] = s.summary.status == primer::solve::status::optimal ? 1 : 0;
+}
+BENCHMARK(bm_thrust_coast_thrust)->Unit(benchmark::kMillisecond);
+
+}  // namespace
