@@ -216,9 +216,11 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
     EXPECT_LT(row.delta_v, previous) << row.a;
     previous = row.delta_v;
   }
-  // The gap shrinks about like 1/a^2 (burn arcs ~ 1/a, loss ~ arc^2): at a = 1 under 1e-5.
+  // The gap shrinks like 1/a^2 (burn arcs ~ 1/a, the loss ~ arc^2): from a = 0.2 to 1, by 25.
+  const double ratio = (rows[1].delta_v - dv_h) / (rows[2].delta_v - dv_h);
+  EXPECT_GT(ratio, 20.0);
+  EXPECT_LT(ratio, 30.0);
   EXPECT_LT(rows.back().delta_v - dv_h, 1e-5);
-  EXPECT_GT(rows.front().delta_v - dv_h, 1e-4);
 }
 
 // Feasible neighbours of the found control: the steering angle perturbed by a smooth bump on one
