@@ -39,12 +39,17 @@
 // pericentre when lowering), with its primer vector in closed form on the transfer ellipse from
 // the coast multipliers of seed section 7, eq. (7.28) (angle and time free: Lambda_t = K = Q0 = 0)
 // with P0 = e/2, R0 = (e^2 - 2)/2 (derived in docs/SEEDS.md: then lambda_u = (0, 1) at both apses
-// and |lambda_u| < 1 between), scaled so that the switching function is at its threshold at the
-// start of a finite first burn centred on the impulse. Shot directly on the bang-bang law; if that
-// fails, a smoothing homotopy in the throttle law (l2 = eps, magnitude sat((sigma - l1)/eps, 0, a),
-// the engine's l2 -> l1 blend with l1 kept), then a homotopy in the thrust a from a larger value
-// where the burns are short and the impulsive guess is close. A fixed duration or angle is reached
+// and |lambda_u| < 1 between), carried back along the departure orbit by half the first burn
+// (integrate_coast) and scaled so that the switching function is at its threshold there: the
+// first burn starts at departure, centred on the impulse. The impulses are inflated by a small
+// delta-v margin (0.02, else 0.05, 0.1, 0.01): finite burns lose delta-v to gravity, and with the
+// exact impulsive values the switching function only touches its threshold at the second apse,
+// so the second burn would be missed. Shot directly on the bang-bang law with the burns found by
+// the switching events; if that fails, a homotopy in the thrust a from the value at which the first
+// burn spans one radian (wide switching windows). A fixed duration or angle is then reached
 // by continuation from the free solution.
+// Covered: burn arcs from about 5 degrees up (a <= 1 for the circles 1 -> 1.5 with c = 1; a = 2
+// ends not_converged), two-burn transfers.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
