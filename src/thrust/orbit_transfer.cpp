@@ -184,7 +184,13 @@ layout layout_of(const orbit_transfer_problem& pb) {
   L.circle_target = pb.target_orbit.is_circle();
   L.angle_fixed = pb.polar_angle.has_value();
   L.time_free = !pb.duration.has_value();
-  L.burn_at_departure = L.time_free && !L.angle_fixed && !L.fixed_point;
+  // A fixed point on a circle is, with the angle free, any point of that circle.
+  bool circular_point = false;
+  if (L.fixed_point) {
+    const departure_state& s = *pb.initial_state;
+    circular_point = std::abs(s.u_r) <= 1e-12 && std::abs(s.u_theta * std::sqrt(s.r) - 1) <= 1e-12;
+  }
+  L.burn_at_departure = L.time_free && !L.angle_fixed && (!L.fixed_point || circular_point);
   if (L.angle_fixed) L.i_ptheta = L.size++;
   if (L.time_free) L.i_tf = L.size++;
   if (L.departure_free) L.i_f0 = L.size++;

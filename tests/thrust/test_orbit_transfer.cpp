@@ -347,6 +347,30 @@ TEST(OrbitTransfer, FixedDurationAndAngleCostMore) {
   expect_pmp_checks(sa);
 }
 
+// Lowering from the circle 1.5 to 1: the start's retrograde impulses; two braking burns (thrust
+// against the motion, cos psi < 0), more delta-v than Hohmann's, the target reached when flown.
+// A fixed departure point on the circle r = 1 (theta = 0.3) gives the circle's solution.
+TEST(OrbitTransfer, LoweringAndFixedDeparturePoint) {
+  orbit_transfer_problem p = circles(0.1);
+  p.initial_orbit = orbit_spec::circle(1.5);
+  p.target_orbit = orbit_spec::circle(1.0);
+  const auto s = solve_orbit_transfer(p);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  ASSERT_EQ(s.burns.size(), 2u);
+  expect_pmp_checks(s);
+  EXPECT_GT(s.delta_v, hohmann(1.0, 1.5));
+  for (const auto& b : s.burns) EXPECT_LT(direction(s, 0.5 * (b.start + b.end))(1), -0.9);
+  const vec5 x = fly_program(s, burn_times(s), 0.1, 1.0, [&](double t) { return direction(s, t); });
+  EXPECT_NEAR(x(polar::r), 1.0, 1e-8);
+  EXPECT_NEAR(x(polar::u_theta), 1.0, 1e-8);
+  orbit_transfer_problem f = circles(0.1);
+  f.initial_state = departure_state{1.0, 0.3, 0.0, 1.0};
+  const auto sf = solve_orbit_transfer(f);
+  ASSERT_EQ(sf.summary.status, solve::status::optimal) << sf.summary.reason;
+  EXPECT_TRUE(near(sf.final_mass, circle_solution().final_mass, 1e-10));
+  EXPECT_EQ(sf.x0(polar::theta), 0.3);
+}
+
 TEST(OrbitTransfer, BadInputNamesTheField) {
   using primer::test::input_error_message;
   orbit_transfer_problem p = circles(0.0);
