@@ -1,1 +1,1 @@
-target_sources(primer PRIVATE polar.cpp huv.cpp max_radius.cpp coast.cpp problem_file.cpp)
+target_sources(primer PRIVATE polar.cpp huv.cpp max_radius.cpp coast.cpp problem_file.cpp orbit_transfer.cpp)
