@@ -1,7 +1,9 @@
 #include "primer/thrust/problem_file.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 
 #include "primer/error.hpp"
 #include "primer/thrust/max_radius.hpp"
@@ -11,22 +13,27 @@ namespace primer::thrust {
 namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr double two_pi = 6.283185307179586;
 constexpr const char* context = "limited_thrust";
-const std::vector<std::string> accepted_keys = {"problem",      "criterion", "formulation", "a",          "c",
-                                                "initial_orbit", "target_orbit", "duration", "polar_angle",
-                                                "throttle"};
+const std::vector<std::string> accepted_keys = {"problem",       "criterion",    "formulation",   "a",
+                                                "c",             "initial_orbit", "target_orbit", "initial_state",
+                                                "duration",      "polar_angle",  "throttle"};
+const char* units = "r* the initial radius, g* the field there: time sqrt(r*/g*) (2 pi = one period of the unit "
+                    "circle), velocity sqrt(r* g*), mass the departure mass (seed 002, section 2)";
 
-// The trajectory of a solved maximum-radius transfer, in the seed's polar variables and multipliers.
-io::table trajectory(const max_radius_solution& s, double tf, double c) {
+// A polar point with the seed's multipliers (up to a positive factor), at time t.
+using point_at = std::function<polar_point(double)>;
+
+// The trajectory in the seed's polar variables: t, r, theta, u_r, u_theta, mass, the thrust angle
+// psi along the primer vector (eq. 3.4) above the local horizon, unwrapped so that a fast turn
+// through 180 degrees shows as one, Hbar_1 (eq. 3.5) and the throttle (eq. 3.6).
+io::table trajectory(const point_at& at, double tf, double c) {
   io::table t{"trajectory", {"t", "r", "theta", "u_r", "u_theta", "mass", "psi", "Hbar_1", "throttle"}, {}};
-  constexpr int samples = 200;
-  constexpr double two_pi = 6.283185307179586;
+  constexpr int samples = 400;
   double psi_prev = 0.0;
   for (int k = 0; k <= samples; ++k) {
-    const polar_point p = polar_at(s, tf * k / samples);
+    const polar_point p = at(tf * k / samples);
     const double h1 = polar_h1_max(p.x, p.lambda, c);
-    // The thrust along the primer vector (eq. 3.4), psi above the local horizon, unwrapped so that
-    // a fast turn through 180 degrees shows as one.
     double psi = std::atan2(p.lambda(polar::u_r), p.lambda(polar::u_theta));
     if (k > 0) psi -= two_pi * std::round((psi - psi_prev) / two_pi);
     psi_prev = psi;
@@ -36,24 +43,29 @@ io::table trajectory(const max_radius_solution& s, double tf, double c) {
   return t;
 }
 
-// gnuplot's conic r(theta) = p / (1 + e cos(theta - w)) of an orbit with its perigee at w.
-std::string conic(const apse_radii& o, double w) {
-  const double p = 2.0 * o.apocenter * o.pericenter / (o.apocenter + o.pericenter);
-  const double e = (o.apocenter - o.pericenter) / (o.apocenter + o.pericenter);
-  return "(" + format_number(p) + " / (1 + " + format_number(e) + " * cos(t - " + format_number(w) + ")))";
+// gnuplot's conic r(t) = p / (1 + e cos(t - w)) of an orbit with its pericentre at polar angle w.
+std::string conic(const orbit_spec& o, double w) {
+  const double p = o.k() * o.k();
+  return "(" + format_number(p) + " / (1 + " + format_number(o.eccentricity()) + " * cos(t - " + format_number(w) +
+         ")))";
+}
+
+// Polar angle of the pericentre of the orbit through a state: e cos f = k^2 / r - 1, e sin f = k u_r.
+double pericentre_angle(const vec5& x) {
+  const double k = x(polar::r) * x(polar::u_theta);
+  return x(polar::theta) - std::atan2(k * x(polar::u_r), k * k / x(polar::r) - 1.0);
 }
 
 // The figures of a transfer: the path in the plane with the thrust arcs marked over the two
-// orbits, and the switching function Hbar_1, the thrust angle psi and the mass against time
-// (from trajectory.csv: t, r, theta, u_r, u_theta, mass, psi, Hbar_1, throttle).
-std::vector<io::plot> transfer_plots(const apse_radii& from, const apse_radii& to, double to_perigee) {
+// orbits, and Hbar_1, the thrust angle psi and the mass against time (from trajectory.csv).
+std::vector<io::plot> transfer_plots(const orbit_spec& from, double from_w, const orbit_spec& to, double to_w) {
   const std::string head = "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n";
   io::plot path{"trajectory", head + "set output 'trajectory.png'\nset size ratio -1\nset grid\n"
                 "set title 'limited thrust: the transfer (thrust arcs red, coasts blue)'\n"
                 "set xlabel 'x = r cos theta'\nset ylabel 'y = r sin theta'\nset key outside bottom\n"
-                "plot sample [t=0:2*pi] '+' using (" + conic(from, 0.0) + " * cos(t)):(" + conic(from, 0.0) +
+                "plot sample [t=0:2*pi] '+' using (" + conic(from, from_w) + " * cos(t)):(" + conic(from, from_w) +
                 " * sin(t)) with lines dt 2 lc rgb 'gray50' title 'initial orbit', \\\n"
-                "     [t=0:2*pi] '+' using (" + conic(to, to_perigee) + " * cos(t)):(" + conic(to, to_perigee) +
+                "     [t=0:2*pi] '+' using (" + conic(to, to_w) + " * cos(t)):(" + conic(to, to_w) +
                 " * sin(t)) with lines dt 2 lc rgb 'black' title 'target orbit', \\\n"
                 "     'trajectory.csv' skip 1 using ($2 * cos($3)):($2 * sin($3)) with lines lw 1 lc rgb 'blue' "
                 "title 'coast', \\\n"
@@ -69,50 +81,33 @@ std::vector<io::plot> transfer_plots(const apse_radii& from, const apse_radii& t
   return {path, signals};
 }
 
-}  // namespace
-
-apse_radii read_orbit(const io::json& doc, const std::string& key) {
-  if (!doc.contains(key) || !doc.at(key).is_object())
-    throw_input_error(context, key, "a mapping {apocenter, pericenter} or {energy, angular_momentum}",
-                      doc.contains(key) ? doc.at(key).dump() : std::string("nothing"));
-  const io::json& o = doc.at(key);
-  io::key_reader keys(o, context, key);
-  apse_radii out;
-  if (o.contains("apocenter") || o.contains("pericenter")) {
-    out.pericenter = keys.number("pericenter", 1e-6, 1e6);
-    out.apocenter = keys.number("apocenter", out.pericenter, 1e6);
-    keys.finish({"apocenter", "pericenter"});
-    return out;
+// `duration` / `polar_angle`: `free` or a number in (0, hi].
+std::optional<double> free_or_number(io::key_reader& keys, const io::json& doc, const std::string& key, double hi) {
+  if (!doc.contains(key) || (doc.at(key).is_string() && doc.at(key).get<std::string>() == "free")) {
+    keys.ignore(key);
+    return std::nullopt;
   }
-  const double energy = keys.number("energy", -1e6, -1e-9);
-  const double h_max = std::sqrt(-1.0 / (2.0 * energy));  // the circle of that energy
-  const double h = keys.number("angular_momentum", 1e-6, h_max);
-  keys.finish({"energy", "angular_momentum"});
-  // a = -1 / (2 energy), p = h^2, e = sqrt(1 - p / a); apse radii a (1 +- e).
-  const double a = -0.5 / energy;
-  const double e = std::sqrt(std::max(0.0, 1.0 - h * h / a));
-  out.apocenter = a * (1.0 + e);
-  out.pericenter = a * (1.0 - e);
-  return out;
+  if (!doc.at(key).is_number()) {
+    keys.ignore(key);
+    throw_input_error(context, key, "'free' or a number in (0, " + format_number(hi) + "]", doc.at(key).dump());
+  }
+  const double v = keys.number(key, 0.0, hi);
+  if (!(v > 0.0)) throw_input_error(context, key, "'free' or a number in (0, " + format_number(hi) + "]", v);
+  return v;
 }
 
-io::report solve_file(const io::json& doc) {
-  io::key_reader keys(doc, context);
-  keys.ignore("problem");
-  const std::string criterion = keys.choice("criterion", {"final_radius"});
-  const std::string form = keys.choice("formulation", {"polar", "huv"}, "polar");
-  const std::string throttle = keys.choice("throttle", {"bang_bang", "always_on"}, "bang_bang");
+// Bryson and Ho's maximum radius (thrust/max_radius.hpp).
+io::report max_radius_report(const io::json& doc, io::key_reader& keys, const std::string& form,
+                             const std::string& throttle) {
   max_radius_problem pb;
   pb.engine.a = keys.number("a", 1e-9, 1e3, pb.engine.a);
   pb.engine.c = keys.number("c", 1e-9, 1e6, pb.engine.c);
   keys.ignore("initial_orbit");
-  const apse_radii initial = read_orbit(doc, "initial_orbit");
-  if (std::abs(initial.apocenter - initial.pericenter) > 1e-12 * initial.apocenter)
-    throw_input_error(context, "initial_orbit",
-                      "a circle (apocenter = pericenter) for criterion final_radius",
-                      "apocenter " + format_number(initial.apocenter) + ", pericenter " +
-                          format_number(initial.pericenter));
-  pb.r0 = initial.pericenter;
+  const orbit_spec initial = read_orbit(doc, "initial_orbit");
+  if (!initial.is_circle())
+    throw_input_error(context, "initial_orbit", "a circle (apocenter = pericenter) for criterion final_radius",
+                      "apocenter " + format_number(initial.alpha()) + ", pericenter " + format_number(initial.beta()));
+  pb.r0 = initial.beta();
   keys.ignore("target_orbit");
   if (!doc.contains("target_orbit") || !doc.at("target_orbit").is_string() ||
       doc.at("target_orbit").get<std::string>() != "circular")
@@ -124,6 +119,9 @@ io::report solve_file(const io::json& doc) {
                       doc.contains("duration") ? doc.at("duration").dump() : std::string("nothing"));
   pb.tf = keys.number("duration", 1e-6, 1e4);
   const std::string angle = keys.choice("polar_angle", {"free"}, "free");
+  if (keys.has("initial_state"))
+    throw_input_error(context, "initial_state", "absent for criterion final_radius (it departs from the circle)",
+                      "a state");
   keys.finish(accepted_keys);
   pb.formulation = form == "huv" ? formulation::huv : formulation::polar;
   pb.validate();
@@ -142,19 +140,18 @@ io::report solve_file(const io::json& doc) {
     solved = false;
   }
   r.cost = solved ? s.final_radius : std::numeric_limits<double>::quiet_NaN();
-  r.fields = {{"criterion", criterion},
+  r.fields = {{"criterion", "final_radius"},
               {"objective", "maximise final_radius (the seed's Mayer cost J = -r(b))"},
               {"formulation", form},
               {"throttle", throttle},
               {"a", pb.engine.a},
               {"c", pb.engine.c},
               {"mass_rate", pb.engine.a / pb.engine.c},
-              {"initial_orbit", {{"apocenter", initial.apocenter}, {"pericenter", initial.pericenter}}},
+              {"initial_orbit", {{"apocenter", initial.alpha()}, {"pericenter", initial.beta()}}},
               {"target_orbit", "circular"},
               {"duration", pb.tf},
               {"polar_angle", angle},
-              {"units", "r* the initial radius, g* the field there: time sqrt(r*/g*) (2 pi = one period of the "
-                        "unit circle), velocity sqrt(r* g*), mass the departure mass (seed 002, section 2)"},
+              {"units", units},
               {"stages", s.stages}};
   if (!solved) return r;
   const bool full = s.min_switching > 0.0;
@@ -173,9 +170,148 @@ io::report solve_file(const io::json& doc) {
                             {"max_condition_violation", s.summary.max_condition_violation},
                             {"min_Hbar_1", s.min_switching},
                             {"hamiltonian", s.hamiltonian}};
-  r.tables.push_back(trajectory(s, pb.tf, pb.engine.c));
-  r.plots = transfer_plots(initial, {s.final_radius, s.final_radius}, 0.0);
+  r.tables.push_back(trajectory([&](double t) { return polar_at(s, t); }, pb.tf, pb.engine.c));
+  r.plots = transfer_plots(initial, 0.0, orbit_spec::circle(s.final_radius), 0.0);
   return r;
+}
+
+// Minimum fuel between two coplanar orbits (thrust/orbit_transfer.hpp).
+io::report fuel_report(const io::json& doc, io::key_reader& keys, const std::string& form, const std::string& throttle) {
+  if (form != "polar")
+    throw_input_error(context, "formulation", "'polar' for criterion fuel (the orbit-transfer solver shoots in "
+                      "the polar coordinates of section 3)", "'" + form + "'");
+  if (throttle != "bang_bang")
+    throw_input_error(context, "throttle", "'bang_bang' for criterion fuel (the coasts are the point)",
+                      "'" + throttle + "'");
+  orbit_transfer_problem pb;
+  pb.engine.a = keys.number("a", 1e-9, 1e3, pb.engine.a);
+  pb.engine.c = keys.number("c", 1e-9, 1e6, pb.engine.c);
+  keys.ignore("initial_orbit");
+  keys.ignore("initial_state");
+  if (keys.has("initial_state")) {
+    if (keys.has("initial_orbit"))
+      throw_input_error(context, "initial_state", "given without initial_orbit (a fixed departure state replaces it)",
+                        "both");
+    if (!doc.at("initial_state").is_object())
+      throw_input_error(context, "initial_state", "a mapping {r, theta, u_r, u_theta}", doc.at("initial_state").dump());
+    io::key_reader s(doc.at("initial_state"), context, "initial_state");
+    departure_state d;
+    d.r = s.number("r", 1e-6, 1e6);
+    d.theta = s.number("theta", -inf, inf);
+    d.u_r = s.number("u_r", -1e3, 1e3);
+    d.u_theta = s.number("u_theta", 1e-9, 1e3);
+    s.finish({"r", "theta", "u_r", "u_theta"});
+    pb.initial_state = d;
+  } else {
+    pb.initial_orbit = read_orbit(doc, "initial_orbit");
+  }
+  keys.ignore("target_orbit");
+  pb.target_orbit = read_orbit(doc, "target_orbit");
+  pb.duration = free_or_number(keys, doc, "duration", 1e4);
+  pb.polar_angle = free_or_number(keys, doc, "polar_angle", 1e4);
+  keys.finish(accepted_keys);
+  pb.validate();
+
+  const orbit_transfer_solution s = solve_orbit_transfer(pb);
+  io::report r;
+  r.problem = context;
+  r.summary = s.summary;
+  const bool solved = s.summary.status == solve::status::optimal;
+  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  auto orbit_json = [](const orbit_spec& o) {
+    return io::json{{"apocenter", o.alpha()}, {"pericenter", o.beta()}, {"energy", o.q()}, {"angular_momentum", o.k()}};
+  };
+  r.fields = {{"criterion", "fuel"},
+              {"objective", "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
+              {"formulation", form},
+              {"throttle", throttle},
+              {"a", pb.engine.a},
+              {"c", pb.engine.c},
+              {"target_orbit", orbit_json(pb.target_orbit)},
+              {"duration_given", pb.duration.has_value()},
+              {"polar_angle_given", pb.polar_angle.has_value()},
+              {"units", units},
+              {"stages", s.stages}};
+  if (pb.initial_state)
+    r.fields["initial_state"] = {{"r", pb.initial_state->r}, {"theta", pb.initial_state->theta},
+                                 {"u_r", pb.initial_state->u_r}, {"u_theta", pb.initial_state->u_theta}};
+  else
+    r.fields["initial_orbit"] = orbit_json(pb.initial_orbit);
+  r.fields["impulsive_delta_v"] = s.impulsive_delta_v;
+  if (!solved) return r;
+  io::json burns = io::json::array();
+  for (const auto& b : s.burns) burns.push_back({{"start", b.start}, {"end", b.end}, {"delta_v", b.delta_v}});
+  const vec5 xf = s.extremal.flow.state(s.duration).head<5>();
+  r.fields["final_mass"] = s.final_mass;
+  r.fields["delta_v"] = s.delta_v;
+  r.fields["final_radius"] = xf(polar::r);
+  r.fields["duration"] = s.duration;
+  r.fields["polar_angle"] = s.polar_angle;
+  r.fields["departure_true_anomaly"] = s.departure_true_anomaly;
+  r.fields["burns"] = burns;
+  r.fields["switch_times"] = s.switch_times;
+  const auto& k = s.checks;
+  r.fields["pmp_checks"] = {{"boundary_residual", k.boundary_residuals.norm()},
+                            {"hamiltonian", k.hamiltonian},
+                            {"hamiltonian_drift", k.hamiltonian_drift},
+                            {"lambda_theta", k.lambda_theta},
+                            {"max_condition_violation", k.max_condition_violation},
+                            {"switching_residual", k.switching_residual},
+                            {"departure_switching", k.departure_switching}};
+  // The seed's multipliers from the engine's Lagrange costate (orbit_transfer.hpp): lambda_mu =
+  // p_mu - 1 / mu^2, the rest as they are (a positive factor apart).
+  auto at = [&](double t) {
+    const auto z = s.extremal.flow.state(std::clamp(t, 0.0, s.duration));
+    polar_point p;
+    p.t = t;
+    p.x = z.head<5>();
+    p.lambda = z.tail<5>();
+    p.lambda(polar::mu) -= 1.0 / (p.x(polar::mu) * p.x(polar::mu));
+    return p;
+  };
+  r.tables.push_back(trajectory(at, s.duration, pb.engine.c));
+  // A fixed departure state is drawn with its osculating orbit (bound: energy < 0).
+  orbit_spec from = pb.initial_orbit;
+  if (pb.initial_state) {
+    const auto& d = *pb.initial_state;
+    const double q = 0.5 * (d.u_r * d.u_r + d.u_theta * d.u_theta) - 1.0 / d.r;
+    from = q < 0.0 ? orbit_spec::from_energy_momentum(q, d.r * d.u_theta) : orbit_spec::circle(d.r);
+  }
+  r.plots = transfer_plots(from, pericentre_angle(s.x0), pb.target_orbit, pericentre_angle(xf));
+  return r;
+}
+
+}  // namespace
+
+orbit_spec read_orbit(const io::json& doc, const std::string& key) {
+  if (!doc.contains(key) || !doc.at(key).is_object())
+    throw_input_error(context, key, "a mapping {apocenter, pericenter} or {energy, angular_momentum}",
+                      doc.contains(key) ? doc.at(key).dump() : std::string("nothing"));
+  const io::json& o = doc.at(key);
+  io::key_reader keys(o, context, key);
+  orbit_spec out;
+  if (o.contains("apocenter") || o.contains("pericenter")) {
+    const double alpha = keys.number("apocenter", -inf, inf);
+    const double beta = keys.number("pericenter", -inf, inf);
+    keys.finish({"apocenter", "pericenter"});
+    out = orbit_spec::apsides(alpha, beta);
+  } else {
+    const double q = keys.number("energy", -inf, inf);
+    const double k = keys.number("angular_momentum", -inf, inf);
+    keys.finish({"energy", "angular_momentum"});
+    out = orbit_spec::from_energy_momentum(q, k);
+  }
+  out.validate(key);
+  return out;
+}
+
+io::report solve_file(const io::json& doc) {
+  io::key_reader keys(doc, context);
+  keys.ignore("problem");
+  const std::string criterion = keys.choice("criterion", {"fuel", "final_radius"});
+  const std::string form = keys.choice("formulation", {"polar", "huv"}, "polar");
+  const std::string throttle = keys.choice("throttle", {"bang_bang", "always_on"}, "bang_bang");
+  return criterion == "fuel" ? fuel_report(doc, keys, form, throttle) : max_radius_report(doc, keys, form, throttle);
 }
 
 }  // namespace primer::thrust

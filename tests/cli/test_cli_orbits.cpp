@@ -98,6 +98,36 @@ TEST(CliOrbits, BrysonHoMaximumRadiusIsThePublishedFigure) {
   }
 }
 
+// Hohmann between circles r1 < r2 by vis-viva (unit field): the impulsive lower bound.
+double hohmann(double r1, double r2) {
+  const double a = (r1 + r2) / 2;
+  return (std::sqrt(2 / r1 - 1 / a) - std::sqrt(1 / r1)) + (std::sqrt(1 / r2) - std::sqrt(2 / r2 - 1 / a));
+}
+
+// Minimum fuel between circles: two burns and a coast found by the solver, the delta-v above
+// Hohmann's impulsive bound and close to it (a = 0.1: the burns span about 50 degrees), the mass
+// and delta-v consistent with the rocket equation, the PMP checks reported.
+TEST(CliOrbits, CircleToCircleFuelIsThrustCoastThrustAboveHohmann) {
+  const json j = solve(example("thrust", "circle_to_circle_fuel.yaml"));
+  ASSERT_EQ(j["status"], "optimal");
+  ASSERT_EQ(j["burns"].size(), 2u);
+  EXPECT_GT(j["burns"][1]["start"].get<double>() - j["burns"][0]["end"].get<double>(), 3.0);  // the coast
+  const double dv = j["delta_v"].get<double>(), h = hohmann(1.0, 1.5);
+  EXPECT_GT(dv, h);
+  EXPECT_LT(dv, h * 1.002);
+  EXPECT_NEAR(dv, -std::log(j["final_mass"].get<double>()), 1e-12);  // c = 1
+  EXPECT_NEAR(j["cost"].get<double>(), 1 - j["final_mass"].get<double>(), 1e-15);
+  EXPECT_NEAR(j["final_radius"].get<double>(), 1.5, 1e-9);
+  EXPECT_LT(j["pmp_checks"]["boundary_residual"].get<double>(), 1e-10);
+  EXPECT_LT(j["pmp_checks"]["max_condition_violation"].get<double>(), 1e-10);
+  // A fixed duration costs more fuel than the free optimum.
+  const json fixed = solve(example("thrust", "circle_to_circle_fuel.yaml") + " --set duration=" +
+                           std::to_string(0.95 * j["duration"].get<double>()));
+  ASSERT_EQ(fixed["status"], "optimal");
+  EXPECT_NEAR(fixed["duration"].get<double>(), 0.95 * j["duration"].get<double>(), 1e-6);
+  EXPECT_GT(fixed["delta_v"].get<double>(), dv);
+}
+
 // Every key of a bad input is named, with exit code 2 and a JSON error.
 TEST(CliOrbits, BadInputsNameTheField) {
   const std::string pl = example("transfer", "aligned_apse_lines.yaml");
@@ -111,7 +141,7 @@ TEST(CliOrbits, BadInputsNameTheField) {
       {pl + " --set model=elements_of_nowhere", "model"},
       {pl + " --set E=30", "E"},  // eps0 E >= 1
       {bh + " --set a=0", "a"},
-      {bh + " --set 'initial_orbit={apocenter: 1, pericenter: 2}'", "initial_orbit.apocenter"},
+      {bh + " --set 'initial_orbit={apocenter: 1, pericenter: 2}'", "initial_orbit.pericenter"},
       {bh + " --set 'initial_orbit={apocenter: 2, pericenter: 1}'", "initial_orbit"},
       {bh + " --set 'initial_orbit={energy: 0.1, angular_momentum: 1}'", "initial_orbit.energy"},
       {bh + " --set 'initial_orbit={energy: -0.5, angular_momentum: 1.5}'", "initial_orbit.angular_momentum"},
@@ -119,6 +149,20 @@ TEST(CliOrbits, BadInputsNameTheField) {
       {bh + " --set duration=free", "duration"},
       {bh + " --set criterion=profit", "criterion"},
   };
+  const std::string fu = example("thrust", "circle_to_circle_fuel.yaml");
+  const std::pair<std::string, std::string> fuel_cases[] = {
+      {fu + " --set formulation=huv", "formulation"},
+      {fu + " --set throttle=always_on", "throttle"},
+      {fu + " --set target_orbit=circular", "target_orbit"},
+      {fu + " --set duration=-1", "duration"},
+      {fu + " --set polar_angle=later", "polar_angle"},
+      {fu + " --set 'initial_state={r: 1, theta: 0, u_r: 0, u_theta: 1}'", "initial_state"},  // with initial_orbit
+      {fu + " --set 'target_orbit={apocenter: 1.5, pericenter: .nan}'", "target_orbit.pericenter"},
+  };
+  for (const auto& [args, field] : fuel_cases) {
+    const json j = solve(args, 2);
+    EXPECT_EQ(j.value("field", ""), field) << args << ": " << j.dump();
+  }
   for (const auto& [args, field] : cases) {
     const json j = solve(args, 2);
     EXPECT_EQ(j.value("status", ""), "error") << args;
