@@ -1,3 +1,3 @@
-foreach(t polar huv max_radius coast psi_state orbital_linear)
+foreach(t polar huv max_radius coast psi_state orbital_linear steering)
   primer_add_test(thrust_${t} test_${t}.cpp)
 endforeach()
