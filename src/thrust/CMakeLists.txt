@@ -1,2 +1,2 @@
 target_sources(primer PRIVATE polar.cpp huv.cpp max_radius.cpp coast.cpp psi_state.cpp
-  orbital_linear.cpp steering.cpp)
+  orbital_linear.cpp steering.cpp singular.cpp)

@@ -1,3 +1,3 @@
-foreach(t polar huv max_radius coast psi_state orbital_linear steering)
+foreach(t polar huv max_radius coast psi_state orbital_linear steering singular)
   primer_add_test(thrust_${t} test_${t}.cpp)
 endforeach()
