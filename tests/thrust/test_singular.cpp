@@ -162,9 +162,7 @@ TEST(Singular, DetectionFindsTheArcAndNothingElse) {
   ASSERT_EQ(s.summary.status, solve::status::optimal);
   std::vector<polar_point> bh;
   for (int k = 0; k <= 100; ++k) bh.push_back(polar_at(s, 3.32 * k / 100));
-  EXPECT_TRUE(find_singular_arcs(bh, s.summary.status == solve::status::optimal ? 0.1405 / 0.0749
-                                                                                 : 1.0)
-                  .empty());
+  EXPECT_TRUE(find_singular_arcs(bh, max_radius_problem{}.engine.c).empty());
   // A coast from an arc point with lambda_mu lowered (engine off): no singular arc.
   polar_point p0 = lit.front();
   p0.lambda(polar::mu) *= 1.5;
