@@ -51,8 +51,8 @@ double singular_thrust(double lambda_theta, double r, double psi, double u_lambd
   // F = (6.14) = tan psi (3 - 5 s^2) u_lambda + 4 lambda_theta + (3 + 5 s^2) lambda_psi.
   const double F_u = tp * (3 - 5 * s * s);
   const double F_lp = 3 + 5 * s * s;
-  const double F_psi = (3 - 5 * s * s) * u_lambda / (c * c) - 10 * s * s * u_lambda +
-                       10 * s * c * lambda_psi;
+  const double F_psi =
+      (3 - 5 * s * s) * u_lambda / (c * c) - 10 * s * s * u_lambda + 10 * s * c * lambda_psi;
   const double ul_dot_needed = -(F_psi * psi_dot + F_lp * lp_dot) / F_u;
   return ul_dot_needed + lambda_psi * sigma / (r * s) + s / (r * r);
 }
@@ -66,7 +66,7 @@ lawden_point lawden_point_at(double lambda_theta, double psi, double sigma) {
   p.lambda_psi = sigma - lambda_theta;
   p.u_lambda = -(4 * lambda_theta + (3 + 5 * s * s) * p.lambda_psi) /
                (std::tan(psi) * (3 - 5 * s * s));  // (6.14)
-  p.lambda_r = -sigma * c / (s * p.r);              // (6.11)
+  p.lambda_r = -sigma * c / (s * p.r);             // (6.11)
   p.thrust = singular_thrust(lambda_theta, p.r, psi, p.u_lambda, p.lambda_psi);
   p.psi_dot = sigma / (p.r * s) + (p.u_lambda * c + p.lambda_psi * s) / p.r;
   return p;
@@ -74,10 +74,10 @@ lawden_point lawden_point_at(double lambda_theta, double psi, double sigma) {
 
 void singular_arc_problem::validate() const {
   engine.validate();
-  for (const auto& [name, v] : {std::pair{"lambda_theta", lambda_theta}, std::pair{"H", H},
-                                std::pair{"psi0", psi0}, std::pair{"psi1", psi1},
-                                std::pair{"sigma_guess", sigma_guess}, std::pair{"t0", t0},
-                                std::pair{"theta0", theta0}, std::pair{"mu0", mu0}})
+  for (const auto& [name, v] :
+       {std::pair{"lambda_theta", lambda_theta}, std::pair{"H", H}, std::pair{"psi0", psi0},
+        std::pair{"psi1", psi1}, std::pair{"sigma_guess", sigma_guess}, std::pair{"t0", t0},
+        std::pair{"theta0", theta0}, std::pair{"mu0", mu0}})
     require_finite(context, name, v);
   const double s0 = std::abs(std::sin(psi0));
   if (!(s0 > 0 && 3 * s0 * s0 < 1))
@@ -140,12 +140,11 @@ singular_arc construct_singular_arc(const singular_arc_problem& pr) {
       return out;
     }
     out.admissible = out.admissible && smp.xi >= 0.0 && smp.xi <= 1.0;
-    out.max_quartic_residual = std::max(
-        out.max_quartic_residual, std::abs(lawden_quartic(pr.lambda_theta, pr.H, psi, y(3))));
+    out.max_quartic_residual = std::max(out.max_quartic_residual,
+                                        std::abs(lawden_quartic(pr.lambda_theta, pr.H, psi, y(3))));
     const lawden_point& p = smp.point;
-    out.max_6_13_residual =
-        std::max(out.max_6_13_residual,
-                 std::abs(s * (s + p.r * p.r * pr.H) - p.r * p.lambda_psi * p.sigma));
+    out.max_6_13_residual = std::max(
+        out.max_6_13_residual, std::abs(s * (s + p.r * p.r * pr.H) - p.r * p.lambda_psi * p.sigma));
     out.samples.push_back(smp);
   }
   out.status = solve::status::optimal;
@@ -172,10 +171,10 @@ Eigen::Vector4d lawden_residuals(const psi_state_point& q0) {
   const double r = q0.x(psi_state::r), psi = q0.x(psi_state::psi), ul = q0.x(psi_state::u_lambda);
   const double s = std::sin(psi), c = std::cos(psi);
   const double lt = l(psi_state::theta), lp = l(psi_state::psi), sigma = lt + lp;
-  return {l(psi_state::r) * s + sigma * c / r,                                      // (6.11)
-          s * s * (1 - 3 * s * s) - r * sigma * sigma,                              // (6.12)
-          s * (s + r * r * H) - r * lp * sigma,                                     // (6.13)
-          std::tan(psi) * (3 - 5 * s * s) * ul + 4 * lt + (3 + 5 * s * s) * lp};   // (6.14)
+  return {l(psi_state::r) * s + sigma * c / r,                                    // (6.11)
+          s * s * (1 - 3 * s * s) - r * sigma * sigma,                            // (6.12)
+          s * (s + r * r * H) - r * lp * sigma,                                   // (6.13)
+          std::tan(psi) * (3 - 5 * s * s) * ul + 4 * lt + (3 + 5 * s * s) * lp};  // (6.14)
 }
 
 std::vector<singular_arc_report> find_singular_arcs(const std::vector<polar_point>& samples,

@@ -67,7 +67,8 @@ TEST(OrbitalLinear, EngineRightHandSideIsEquations76To78AndKIsMinusLambdaTheta) 
     const double sp = std::sin(psi), cp = std::cos(psi), w = zz * ut * ut;
     const double k1 = orbital_linear_k1<double>(z.head<5>(), z.tail<5>(), psi, c);  // (7.5)
     const double q = Lr * sp + Lu * cp + mu * Lm / c;
-    const double dk1_dz = -q / (zz * w), dk1_dut = -2 * q / (w * ut) + 3 * Lz * cp / (ut * ut * ut * ut);
+    const double dk1_dz = -q / (zz * w),
+                 dk1_dut = -2 * q / (w * ut) + 3 * Lz * cp / (ut * ut * ut * ut);
     vec10 expected;
     expected << -a * xi * mu * cp / (ut * ut * ut), 1 / w, ut - zz + a * xi * mu * sp / w,
         -ur + a * xi * mu * cp / w, a * xi * mu * mu / (c * w),  // (7.6)-(7.7)
@@ -131,8 +132,8 @@ TEST(OrbitalLinear, ThetaFlowMapsOntoTheTimeFlow) {
 // fixed duration: lambda_theta = 0, H != 0) solved in polar coordinates; its departure point mapped
 // into each other formulation and propagated by that formulation's own Hamiltonian equations; at
 // 34 instants each is mapped back and compared with the solved polar extremal. The orbital-linear
-// run goes in theta to the final polar angle and must arrive at t_f; its K stays 0 (= -lambda_theta)
-// and its Lambda_t stays -H.
+// run goes in theta to the final polar angle and must arrive at t_f; its K stays 0 (=
+// -lambda_theta) and its Lambda_t stays -H.
 TEST(OrbitalLinear, BrysonHoExtremalMapsAcrossAllFourFormulations) {
   const max_radius_problem prob;
   const max_radius_solution s = solve_max_radius(prob);
@@ -141,7 +142,7 @@ TEST(OrbitalLinear, BrysonHoExtremalMapsAcrossAllFourFormulations) {
   const polar_point p0 = polar_at(s, 0.0);
   const double H = s.hamiltonian;
   EXPECT_TRUE(near(p0.lambda(polar::theta), 0.0, 0.0, 1e-12));  // (3.19): free polar angle
-  EXPECT_GT(std::abs(H), 1e-3);                                   // fixed duration: H != 0
+  EXPECT_GT(std::abs(H), 1e-3);                                 // fixed duration: H != 0
   ode::hybrid_options opt;
   opt.ode.rtol = opt.ode.atol = 1e-13;
   opt.keep_trajectory = true;
@@ -190,7 +191,7 @@ TEST(OrbitalLinear, BrysonHoExtremalMapsAcrossAllFourFormulations) {
     const vec10 zo = eo.state(th);
     check(to_polar(orbital_linear_point_of(th, zo, o0.K)), "orbital-linear");
     EXPECT_TRUE(near(os.hamiltonian(1, th, zo), 0.0, 0.0, 1e-10));  // K = -lambda_theta = 0
-    EXPECT_TRUE(near(zo(5 + orbital_linear::t), -H, 1e-12));         // Lambda_t = -H
+    EXPECT_TRUE(near(zo(5 + orbital_linear::t), -H, 1e-12));        // Lambda_t = -H
   }
 }
 

@@ -48,12 +48,12 @@ TEST(PsiState, TransformationRoundTripAndHamiltonianPieces) {
     EXPECT_LE((back.lambda - p.lambda).norm(), 16 * primer::test::eps * (1 + p.lambda.norm()));
     EXPECT_EQ(back.H, p.H);
     // (6.5) against (3.2) and (3.5); the psi state is the thrust angle of (3.4).
-    EXPECT_TRUE(near(psi_state_h0<double>(q.x, q.lambda), polar_h0<double>(p.x, p.lambda), 1e-13,
-                     1e-13));
-    EXPECT_TRUE(near(psi_state_h1<double>(q.x, q.lambda, c),
-                     polar_h1_max<double>(p.x, p.lambda, c), 1e-14, 1e-14));
-    EXPECT_TRUE(near(std::sin(q.x(psi_state::psi)), p.lambda(polar::u_r) / q.lambda(2), 1e-14,
-                     1e-15));
+    EXPECT_TRUE(
+        near(psi_state_h0<double>(q.x, q.lambda), polar_h0<double>(p.x, p.lambda), 1e-13, 1e-13));
+    EXPECT_TRUE(near(psi_state_h1<double>(q.x, q.lambda, c), polar_h1_max<double>(p.x, p.lambda, c),
+                     1e-14, 1e-14));
+    EXPECT_TRUE(
+        near(std::sin(q.x(psi_state::psi)), p.lambda(polar::u_r) / q.lambda(2), 1e-14, 1e-15));
     // The full H: the engine's (mu Hbar_1 times a for full thrust) equals H0 + a xi mu H1.
     const vec10 zq = stack(q.x, q.lambda);
     EXPECT_EQ(qs.mode_at(zq), mode);
@@ -133,8 +133,9 @@ TEST(PsiState, FlowCommutesWithTheCanonicalMapAcrossSwitches) {
 TEST(PsiState, BadInputNamesTheField) {
   polar_point p;
   p.x << 1, 0, 0, 1, 1;
-  EXPECT_EQ(primer::test::input_error_message([&] { to_psi_state(p); }),
-            "thrust psi-state: '|(lambda_u_r, lambda_u_theta)|' must be > 0 (psi undefined), got 0");
+  EXPECT_EQ(
+      primer::test::input_error_message([&] { to_psi_state(p); }),
+      "thrust psi-state: '|(lambda_u_r, lambda_u_theta)|' must be > 0 (psi undefined), got 0");
   p.x(0) = -2;
   p.lambda(2) = 1;
   EXPECT_EQ(primer::test::input_error_message([&] { to_psi_state(p); }),

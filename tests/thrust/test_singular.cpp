@@ -45,9 +45,9 @@ integrated_arc build_and_integrate(const singular_arc_problem& pr, double tol,
   z << q0.x, q0.lambda;
   auto rhs = [&](double, const vec10& y, vec10& dy) {
     const double L = y(5 + psi_state::lambda);
-    const double T = singular_thrust(y(5 + psi_state::theta) / L, y(psi_state::r),
-                                     y(psi_state::psi), y(psi_state::u_lambda),
-                                     y(5 + psi_state::psi) / L);
+    const double T =
+        singular_thrust(y(5 + psi_state::theta) / L, y(psi_state::r), y(psi_state::psi),
+                        y(psi_state::u_lambda), y(5 + psi_state::psi) / L);
     dy = sys.rhs_at_thrust(thrust_scale * T / y(psi_state::mu), y);
   };
   ode::options o;
@@ -91,7 +91,7 @@ TEST(Singular, TimeOnlyArcByQuadraturesIsAnExtremal) {
     EXPECT_TRUE(near(3 * sp * sp * sp, -s.point.r * s.point.r * pr.H, 1e-12));  // seed, sec. 6
   }
   EXPECT_LE(a.arc.max_6_13_residual, 1e-13);
-  EXPECT_LE(a.max_h1, 1e-9);  // (6.9) kept by the constructed thrust
+  EXPECT_LE(a.max_h1, 1e-9);            // (6.9) kept by the constructed thrust
   EXPECT_LE(a.max_lambda_drift, 1e-9);  // (6.10): the constancy of the primer
   // psi decreases in time on this arc: the arc runs backwards from psi0.
   EXPECT_GT(std::abs(a.arc.samples.back().t - a.arc.samples.front().t), 0.05);

@@ -7,11 +7,10 @@
 // intermediate-thrust arc but the circular coast, checked by solving its conditions numerically.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "primer/pmp/extremal.hpp"
@@ -135,8 +134,8 @@ TEST(Steering, MultiplierFreeIntegrationMatchesTheCostateIntegration) {
     for (std::size_t i = 0; i < ec.switches.size(); ++i)
       EXPECT_TRUE(near(es.switches[i].t, ec.switches[i].t, 0.0, 1e-6));
     switches += static_cast<int>(ec.switches.size());
-    const vec8 expected = steering_state(huv_point{5.0, ec.x.head<5>(), ec.x.tail<5>(), 0.0}, c,
-                                         sys.form);
+    const vec8 expected =
+        steering_state(huv_point{5.0, ec.x.head<5>(), ec.x.tail<5>(), 0.0}, c, sys.form);
     EXPECT_LE((es.x.head<5>() - expected.head<5>()).norm(), 1e-6 * (1 + expected.norm()));
     EXPECT_TRUE(near(wrap(es.x(5) - expected(5)), 0.0, 0.0, 1e-6));
     EXPECT_TRUE(near(es.x(6), expected(6), 1e-6, 1e-6));
@@ -280,8 +279,8 @@ TEST(Steering, NoIntermediateThrustArcWhenNeitherTimeNorAngleIsPrescribed) {
       y << h, 0.0, (om + v) * sp / cp, v, 1.0, psi, om, 0.0;  // s = 0, (5.12)
       for (const int mode : {0, 1}) {
         const vec8 dy = sys.rhs(mode, 0.0, y);
-        const double g_dot = dy(huv::u) * cp - y(2) * sp * dy(5) - (dy(6) + dy(huv::v)) * sp -
-                             (om + v) * cp * dy(5);
+        const double g_dot =
+            dy(huv::u) * cp - y(2) * sp * dy(5) - (dy(6) + dy(huv::v)) * sp - (om + v) * cp * dy(5);
         if (off == 0.0)
           EXPECT_TRUE(near(g_dot, 0.0, 0.0, 1e-12));
         else
@@ -306,11 +305,13 @@ TEST(Steering, BadInputNamesTheField) {
   huv_point q;
   q.x << 1, 0, 0, 1, 1;
   q.lambda << 0, 0.5, 1, 0, -1;
-  EXPECT_EQ(primer::test::input_error_message([&] { steering_state(q, c, steering_form::regular); }),
-            "thrust steering: 'lambda_theta' must be 0 (free polar angle, eq. 3.19), got 0.5");
+  EXPECT_EQ(
+      primer::test::input_error_message([&] { steering_state(q, c, steering_form::regular); }),
+      "thrust steering: 'lambda_theta' must be 0 (free polar angle, eq. 3.19), got 0.5");
   q.lambda << 0, 0, 0, 0, -1;
-  EXPECT_EQ(primer::test::input_error_message([&] { steering_state(q, c, steering_form::regular); }),
-            "thrust steering: 'Lambda' must be > 0 (psi undefined), got 0");
+  EXPECT_EQ(
+      primer::test::input_error_message([&] { steering_state(q, c, steering_form::regular); }),
+      "thrust steering: 'Lambda' must be > 0 (psi undefined), got 0");
 }
 
 }  // namespace

@@ -100,7 +100,8 @@ struct psi_state_system {
       x(k) = T(z(k), Eigen::Matrix<S, 10, 1>::Unit(k));
       l(k) = T(z(5 + k), Eigen::Matrix<S, 10, 1>::Unit(5 + k));
     }
-    const T H = psi_state_h0<T>(x, l) + T(thrust) * x(psi_state::mu) * psi_state_h1<T>(x, l, engine.c);
+    const T H =
+        psi_state_h0<T>(x, l) + T(thrust) * x(psi_state::mu) * psi_state_h1<T>(x, l, engine.c);
     Eigen::Matrix<S, 10, 1> dz;
     dz.template head<5>() = H.derivatives().template tail<5>();
     dz.template tail<5>() = -H.derivatives().template head<5>();

@@ -60,7 +60,7 @@ struct singular_arc_problem {
   double psi1 = 0.4;          // thrust angle at the end of the arc (either side of psi0)
   double sigma_guess = 1.0;   // picks the branch: the root of P nearest (by Newton) at psi0
   double t0 = 0.0, theta0 = 0.0, mu0 = 1.0;  // time, polar angle, mu = M* / M at psi0
-  int samples = 64;           // output points, >= 2
+  int samples = 64;                          // output points, >= 2
   // Throws primer::input_error naming the field, the allowed range and the value.
   void validate() const;
 };
@@ -75,7 +75,7 @@ struct singular_arc {
   solve::status status = solve::status::not_converged;
   std::string reason;
   std::vector<singular_arc_sample> samples;  // psi0 -> psi1
-  bool admissible = false;       // 0 <= xi <= 1 at every sample
+  bool admissible = false;                   // 0 <= xi <= 1 at every sample
   double max_quartic_residual = 0.0;
   double max_6_13_residual = 0.0;  // (6.13) re-evaluated with the given H (a check of the solve)
 };
@@ -85,8 +85,7 @@ struct singular_arc {
 singular_arc construct_singular_arc(const singular_arc_problem& problem);
 
 // The psi-state point of a sample (lambda = 1, lambda_mu = -c / mu so that H1 = 0, H given).
-psi_state_point psi_state_of(const singular_arc_sample& s, double lambda_theta, double H,
-                             double c);
+psi_state_point psi_state_of(const singular_arc_sample& s, double lambda_theta, double H, double c);
 
 // Whether a computed extremal contains an intermediate-thrust arc: maximal runs of at least
 // `min_run` consecutive samples where |Hbar_1| / lambda <= tolerance and Lawden's (6.11)-(6.14)

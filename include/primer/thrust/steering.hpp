@@ -69,9 +69,10 @@ struct steering_system {
     dy(huv::mu) = thrust * mu / engine.c;
     if (form == steering_form::faulders) {
       const S tp = tan(psi);
-      dy(steering::psi) = v - w;                                                    // (5.3)
+      dy(steering::psi) = v - w;                                                           // (5.3)
       dy(steering::w) = 2.0 * w * (w + v) * tp - 2.0 * w * u - 3.0 * h * h * h * sp * cp;  // (5.6)
-      dy(steering::s) = u * (h - 2.0 * s) + (w + v) * (s - h) * tp - thrust * s / engine.c;  // (5.9)
+      dy(steering::s) =
+          u * (h - 2.0 * s) + (w + v) * (s - h) * tp - thrust * s / engine.c;  // (5.9)
     } else {
       dy(steering::psi) = 2.0 * v - w * cp;
       dy(steering::w) = (w * w - 3.0 * h * h * h) * sp - 2.0 * u * w + thrust * h;
