@@ -167,7 +167,8 @@ Eigen::Vector2d eq_7_19(const coast_elements& c, double E) {
   return {ur, ut};
 }
 
-numerical_coast integrate_coast(const polar_point& p, double t1, double tol) {
+numerical_coast integrate_coast(const polar_point& p, double t1, double tol,
+                                std::span<const ode::event<10>> events) {
   const polar_model model;
   const pmp::extremal_system<polar_model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
   using vec10 = Eigen::Matrix<double, 10, 1>;
@@ -177,10 +178,10 @@ numerical_coast integrate_coast(const polar_point& p, double t1, double tol) {
   o.rtol = o.atol = tol;
   o.max_steps = 10000000;
   auto rhs = [&](double t, const vec10& z, vec10& dz) { dz = sys.rhs(0, t, z); };
-  const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o);
+  const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o, events);
   numerical_coast r;
   r.status = out.status;
-  r.point.t = t1;
+  r.point.t = out.t;
   r.point.x = out.x.head<5>();
   r.point.lambda = out.x.tail<5>();
   r.point.H = polar_h0<double>(r.point.x, r.point.lambda);

@@ -30,6 +30,7 @@
 // Multipliers are the seed's (Mayer form, H = H0 of eq. 3.2 on a coast); the engine's costate of
 // a problem without a running cost (thrust/polar.hpp with time weight 0) is the same.
 #include <Eigen/Core>
+#include <span>
 
 #include "primer/ode/integrator.hpp"
 #include "primer/thrust/polar.hpp"
@@ -91,7 +92,11 @@ struct numerical_coast {
   polar_point point;
   ode::status status = ode::status::completed;
 };
-numerical_coast integrate_coast(const polar_point& p, double t1, double tol = 1e-15);
+// With `events` (functions of z = [x; lambda], see ode/integrator.hpp) the integration stops at the
+// first one that triggers (status ode::status::event) and point.t is the time reached; the
+// relight search (thrust/relight.hpp) stops on the rising switching signal this way.
+numerical_coast integrate_coast(const polar_point& p, double t1, double tol = 1e-15,
+                                std::span<const ode::event<10>> events = {});
 
 // Eq. (7.23): K of the coast from its constants.
 double coast_k(const coast_elements& c);
