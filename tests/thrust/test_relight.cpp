@@ -222,18 +222,33 @@ TEST(Relight, CircularCoastIsTheLimit8a) {
       EXPECT_NEAR(d1 / d2, 2.0, 0.01);  // first order in e
     }
   }
+  // (8.13) corrected: a circular-coast cutoff at sin f_c = 0 needs 2 R0 / (3 P0) < 1 at
+  // cos f_c = 1 and > -1 at cos f_c = -1 (printed "< -1"); the integrated signal just after the
+  // point falls exactly then.
+  for (const double q : {-1.5, -0.9, 0.9, 1.5}) {  // q = 2 R0 / (3 P0), P0 = 1
+    for (const double fc : {0.0, pi}) {
+      const bool cutoff = fc == 0 ? q < 1 : q > -1;
+      EXPECT_EQ(relight_anomaly(0, fc, 1, 1.5 * q, 0).status != relight_status::not_applicable,
+                cutoff);
+      const polar_point p = make_cutoff(1.0, 0, fc, 1, 1.5 * q);
+      EXPECT_EQ(signal(integrate(p, p.t + 0.01 * period_of(p))) < 0, cutoff) << q << " " << fc;
+    }
+  }
   // A numerically circular coast (e at rounding level) against propagation, the anomaly read from
   // the primer direction.
+  int circular = 0;
   for (const double f : {-2.0, 1.0}) {
     for (const double rho : {-0.5, 0.9, 1.4, 2.5}) {
       const polar_point p = make_cutoff(1.2, 0, f, 0.7, 0.7 * rho);
       const relight_result r = next_relight(p, engine);
       if (r.status != relight_status::found) continue;
+      ++circular;
       const auto ref = next_zero(p, period_of(p), numerical);
       ASSERT_TRUE(ref.has_value());
       expect_matches(r, p, *ref, period_of(p));
     }
   }
+  EXPECT_GE(circular, 4);
 }
 
 TEST(Relight, VanishingP0IsTheLimit8b) {

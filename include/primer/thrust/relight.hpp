@@ -96,7 +96,6 @@ struct relight_result {
   bool root_exists = false; // test (8.18): |cos f''| <= 1
   int selection = 0;        // sgn((sigma - 1/4) u_r) at cutoff: -1 for every cutoff (see above)
   double f_cutoff = 0.0, f_relight = 0.0;  // true anomalies (f_relight in (f_cutoff, f_cutoff + 2 pi])
-  long rhs_evaluations = 0;  // fallback's right-hand-side calls
 };
 
 // The next relight after the cutoff `cutoff` (Hbar_1 = 0 there, to cutoff_tol; the thrust just
