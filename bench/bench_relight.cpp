@@ -32,16 +32,9 @@ std::vector<polar_point> cutoffs() {
     const double rp = 0.8 + 0.8 * u(rng), e = 0.02 + 0.88 * u(rng), f0 = pi * (0.02 + 0.96 * u(rng));
     const double P0 = (u(rng) < 0.5 ? -1 : 1) * (0.2 + u(rng)), R0 = P0 * (-3 + 6 * u(rng));
     for (const double f : {f0, -f0}) {  // one of the two is a cutoff
-      const double Z = 1 / std::sqrt(rp * (1 + e));
-      orbital_linear_point o;
+      orbital_linear_point o = free_coast_at(1 / std::sqrt(rp * (1 + e)), e, f, P0, R0);
       o.theta = f;
-      o.z = Z;
-      o.u_r = Z * e * std::sin(f);
-      o.u_theta = Z * (1 + e * std::cos(f));
       o.mu = 1.3;
-      o.Lambda_u_r = P0 * std::sin(f);
-      o.Lambda_u_theta = P0 * std::cos(f);
-      o.Lambda_z = R0 - P0 * std::cos(f);
       polar_point p = to_polar(o);
       p.lambda(polar::mu) =
           -engine.c * std::hypot(p.lambda(polar::u_r), p.lambda(polar::u_theta)) / p.x(polar::mu);

@@ -151,6 +151,18 @@ void relight_options::validate() const {
     throw_input_error(context, "integration_tol", "in (0, 1e-3]", integration_tol);
 }
 
+orbital_linear_point free_coast_at(double Z, double e, double f, double P0, double R0) {
+  orbital_linear_point o;
+  const double s = std::sin(f), c = std::cos(f);
+  o.z = Z;                    // (7.9)
+  o.u_r = Z * e * s;          // (7.10)
+  o.u_theta = Z * (1 + e * c);  // (7.11)
+  o.Lambda_u_r = P0 * s;      // (7.28)
+  o.Lambda_u_theta = P0 * c;
+  o.Lambda_z = R0 - P0 * c;
+  return o;
+}
+
 double sigma_8_17(double z, double x, double e, double P0, double R0) {
   const double k = 1 + e * R0 / P0;
   return 0.25 * std::pow(z / x, 3) * k * k;
@@ -299,14 +311,12 @@ relight_result next_relight(const polar_point& p, const rocket& engine,
   // The coast at f_r by (7.28), (8.20)-(8.21); the time by Kepler (7.24) from the state's own
   // anomaly, so that the duration is that of the geometric arc f_geo -> f_geo + (f_r - f_c).
   const double df = res.f_relight - res.f_cutoff;
-  const double sr = std::sin(res.f_relight), cr = std::cos(res.f_relight);
-  orbital_linear_point r = o;
+  orbital_linear_point r = free_coast_at(o.z, c.e, res.f_relight, c.P0, c.R0);
   r.theta = o.theta + df;
-  r.u_r = o.z * c.e * sr;               // (7.10)
-  r.u_theta = o.z * (1 + c.e * cr);     // (7.11)
-  r.Lambda_u_r = c.P0 * sr;             // (7.28)
-  r.Lambda_u_theta = c.P0 * cr;
-  r.Lambda_z = c.R0 - r.Lambda_u_theta;
+  r.mu = o.mu;
+  r.Lambda_mu = o.Lambda_mu;
+  r.Lambda_t = o.Lambda_t;
+  r.K = o.K;
   const double n = o.z * o.z * o.z * std::pow(1 - c.e * c.e, 1.5);
   const double dM =
       orbit::mean_from_true(c.f_geo + df, c.e) - orbit::mean_from_true(c.f_geo, c.e);

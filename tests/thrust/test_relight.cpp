@@ -33,14 +33,15 @@ double signal(const polar_point& p) { return polar_h1_max<double>(p.x, p.lambda,
 // radius rp and eccentricity e at true anomaly f, with multiplier constants P0, R0 of (7.28) and
 // lambda_mu set for Hbar_1 = 0 (eq. 3.5).
 polar_point make_cutoff(double rp, double e, double f, double P0, double R0, double theta0 = 0.4) {
+  // (7.9)-(7.11), (7.28) written out here, not by free_coast_at of the code under test.
   const double Z = 1 / std::sqrt(rp * (1 + e));
   orbital_linear_point o;
   o.theta = theta0 + f;
   o.t = 0.7;
+  o.mu = 1.3;
   o.z = Z;
   o.u_r = Z * e * std::sin(f);
   o.u_theta = Z * (1 + e * std::cos(f));
-  o.mu = 1.3;
   o.Lambda_u_r = P0 * std::sin(f);
   o.Lambda_u_theta = P0 * std::cos(f);
   o.Lambda_z = R0 - P0 * std::cos(f);

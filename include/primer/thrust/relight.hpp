@@ -111,6 +111,12 @@ relight_result next_relight(const polar_point& cutoff, const rocket& engine,
 // root_exists, selection and reason filled; the point is not.
 relight_result relight_anomaly(double e, double f_c, double P0, double R0, double u_r_sign);
 
+// The free-angle, free-time coast (7.9)-(7.11), (7.28) at true anomaly f: z = Z, u_r = Z e sin f,
+// u_theta = Z (1 + e cos f), Lambda_u_r = P0 sin f, Lambda_u_theta = P0 cos f,
+// Lambda_z = R0 - P0 cos f; the other fields (theta, t, mu, Lambda_mu, Lambda_t = K = 0) are left
+// at their defaults for the caller.
+orbital_linear_point free_coast_at(double Z, double e, double f, double P0, double R0);
+
 // The seed's formulas at a cutoff given in the orbital-linear variables (free angle and time):
 // (8.17) sigma from (e, P0, R0), and (8.19) (corrected) from the cutoff values alone.
 double sigma_8_17(double z, double x, double e, double P0, double R0);
