@@ -181,6 +181,7 @@ numerical_coast integrate_coast(const polar_point& p, double t1, double tol,
   const auto out = ode::integrate<10>(rhs, p.t, z0, t1, o, events);
   numerical_coast r;
   r.status = out.status;
+  r.event_index = out.event_index;
   r.point.t = out.t;
   r.point.x = out.x.head<5>();
   r.point.lambda = out.x.tail<5>();

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
+
+#include <boost/math/tools/toms748_solve.hpp>
 
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
@@ -30,20 +33,25 @@ relight_result not_applicable(std::string reason) {
   return r;
 }
 
-// The primer magnitude lambda of eq. (3.4) and its rate on a coast, by the adjoint equations
-// (3.8) written out at the end of seed section 3:
+// The rate of the primer magnitude lambda = |(lambda_u_r, lambda_u_theta)| (eq. 3.4) on a coast,
+// which is dHbar_1/dt there, by the adjoint equations (3.8) written out at the end of seed
+// section 3:
 //   lambda_u_r' = -lambda_r + lambda_u_theta u_theta / r,
 //   lambda_u_theta' = -lambda_theta / r - 2 lambda_u_r u_theta / r + lambda_u_theta u_r / r.
-double primer_rate(const polar_point& p) {
-  const double r = p.x(polar::r), ur = p.x(polar::u_r), ut = p.x(polar::u_theta);
-  const double lr = p.lambda(polar::r), lt = p.lambda(polar::theta);
-  const double lur = p.lambda(polar::u_r), lut = p.lambda(polar::u_theta);
-  const double dlur = -lr + lut * ut / r;
-  const double dlut = -lt / r - 2 * lur * ut / r + lut * ur / r;
+double primer_rate(const vec5& x, const vec5& l) {
+  const double r = x(polar::r), ur = x(polar::u_r), ut = x(polar::u_theta);
+  const double lur = l(polar::u_r), lut = l(polar::u_theta);
+  const double dlur = -l(polar::r) + lut * ut / r;
+  const double dlut = -l(polar::theta) / r - 2 * lur * ut / r + lut * ur / r;
   return (lur * dlur + lut * dlut) / std::hypot(lur, lut);
 }
 
-// The numerical fallback: RKF78 with a rising event on Hbar_1.
+// The numerical fallback. Events on z = [x; lambda]: 0 the signal Hbar_1 rising (the relight),
+// 1 its maximum, 2 its minimum (the rate of lambda falling / rising through 0). A positive
+// maximum reached without event 0 means a short positive arc fell inside one step (near an apse
+// of an eccentric coast, or at a loose tolerance): the signal is increasing from the preceding
+// minimum to that maximum, so the relight is bracketed there and located by TOMS 748
+// (Boost.Math) on integrations from the minimum.
 relight_result numerical_relight(const polar_point& p, const rocket& engine,
                                  const relight_options& opt) {
   const double r = p.x(polar::r), v2 = p.x.segment<2>(polar::u_r).squaredNorm();
@@ -54,39 +62,70 @@ relight_result numerical_relight(const polar_point& p, const rocket& engine,
   }
   // A cutoff: the signal must not be rising (to first order) at the start.
   const double scale = std::hypot(p.lambda(polar::u_r), p.lambda(polar::u_theta));
-  const double rate = primer_rate(p);
+  const double rate = primer_rate(p.x, p.lambda);
   if (rate > opt.cutoff_tol * scale * (1 + std::sqrt(v2) / r)) {
     return not_applicable("not a cutoff: the switching signal rises at this point (dHbar_1/dt = " +
                           format_number(rate) + " > 0)");
   }
   const double period = 2 * pi * std::pow(-2 * energy, -1.5);
   const double c = engine.c;
-  const std::array<ode::event<10>, 1> events{ode::event<10>{
-      [c](double, const Eigen::Matrix<double, 10, 1>& z) {
-        const vec5 x = z.head<5>(), l = z.tail<5>();
-        return polar_h1_max<double>(x, l, c);
-      },
-      ode::direction::rising}};
-  const auto out =
-      integrate_coast(p, p.t + opt.max_revolutions * period, opt.integration_tol, events);
+  using vec10 = Eigen::Matrix<double, 10, 1>;
+  auto h1 = [c](const polar_point& q) { return polar_h1_max<double>(q.x, q.lambda, c); };
+  auto rate_of = [](double, const vec10& z) {
+    const vec5 x = z.head<5>(), l = z.tail<5>();
+    return primer_rate(x, l);
+  };
+  const std::array<ode::event<10>, 3> events{
+      ode::event<10>{[c](double, const vec10& z) {
+                       const vec5 x = z.head<5>(), l = z.tail<5>();
+                       return polar_h1_max<double>(x, l, c);
+                     },
+                     ode::direction::rising},
+      ode::event<10>{rate_of, ode::direction::falling},
+      ode::event<10>{rate_of, ode::direction::rising}};
   relight_result res;
   res.rule = relight_rule::numerical;
   res.sigma = res.cos_f2 = res.f_cutoff = res.f_relight = nan;
-  if (out.status == ode::status::completed) {
-    res.status = relight_status::no_relight;
-    res.reason = "no relight within " + format_number(opt.max_revolutions) +
-                 " revolutions (numerical search)";
-    return res;
-  }
-  if (out.status != ode::status::event) {
-    res.reason = std::string("the coast integration failed: ") + ode::to_string(out.status);
-    return res;
+  const double t_end = p.t + opt.max_revolutions * period;
+  polar_point from = p;
+  std::optional<polar_point> low;  // the last minimum of the signal
+  for (;;) {
+    const auto out = integrate_coast(from, t_end, opt.integration_tol, events);
+    if (out.status == ode::status::completed) {
+      res.status = relight_status::no_relight;
+      res.reason = "no relight within " + format_number(opt.max_revolutions) +
+                   " revolutions (numerical search)";
+      return res;
+    }
+    if (out.status != ode::status::event) {
+      res.reason = std::string("the coast integration failed: ") + ode::to_string(out.status);
+      return res;
+    }
+    if (out.event_index == 0) {
+      res.point = out.point;
+      break;
+    }
+    if (out.event_index == 2) low = out.point;
+    if (out.event_index == 1 && h1(out.point) > 0) {
+      if (!low || !(h1(*low) < 0)) {
+        res.reason = "the numerical search lost the signal's minimum before a positive maximum";
+        return res;
+      }
+      const polar_point a = *low;
+      auto g = [&](double t) { return h1(integrate_coast(a, t, opt.integration_tol).point); };
+      std::uintmax_t iters = 100;
+      const auto [t0, t1] = boost::math::tools::toms748_solve(
+          g, a.t, out.point.t, h1(a), h1(out.point),
+          boost::math::tools::eps_tolerance<double>(50), iters);
+      res.point = integrate_coast(a, 0.5 * (t0 + t1), opt.integration_tol).point;
+      break;
+    }
+    from = out.point;
   }
   res.status = relight_status::found;
-  res.point = out.point;
-  res.duration = out.point.t - p.t;
-  res.polar_angle = out.point.x(polar::theta) - p.x(polar::theta);
-  res.signal = polar_h1_max<double>(res.point.x, res.point.lambda, c);
+  res.duration = res.point.t - p.t;
+  res.polar_angle = res.point.x(polar::theta) - p.x(polar::theta);
+  res.signal = h1(res.point);
   return res;
 }
 

@@ -377,6 +377,24 @@ TEST(Relight, NumericalFallbackAgreesWithTheClosedForm) {
   }
 }
 
+TEST(Relight, NumericalFallbackFindsAShortPositiveArcInsideOneStep) {
+  // Regression: a symmetric relight 0.024 rad before the pericentre, the signal positive only
+  // until the cutoff anomaly again; at 1e-10 one RKF78 step spans that arc and the rising event
+  // alone found the relight two revolutions late. The fallback now brackets it between the
+  // signal's minimum and its positive maximum.
+  const polar_point p = make_cutoff(1.41272, 0.149324, 0.0756996, -0.865948, 0.588443);
+  const relight_result closed = next_relight(p, engine);
+  ASSERT_EQ(closed.rule, relight_rule::symmetric);
+  for (const double tol : {1e-10, 1e-8}) {
+    relight_options o;
+    o.closed_form = false;
+    o.integration_tol = tol;
+    const relight_result num = next_relight(p, engine, o);
+    // At the loose tolerances the integration error sets the agreement (1e3 tol).
+    expect_matches(num, p, closed.point, period_of(p), 1e3 * tol);
+  }
+}
+
 TEST(Relight, PrescribedAngleOrTimeUsesTheFallbackAgainstSection7) {
   // lambda_theta != 0 or H != 0: no closed relight; the fallback against section 7's closed-form
   // coast (coast_at) with this file's bracketing.

@@ -91,6 +91,7 @@ orbital_linear_point coast_orbital_linear_at(const coast_elements& c, double t);
 struct numerical_coast {
   polar_point point;
   ode::status status = ode::status::completed;
+  int event_index = -1;  // which of `events` stopped it (status event)
 };
 // With `events` (functions of z = [x; lambda], see ode/integrator.hpp) the integration stops at the
 // first one that triggers (status ode::status::event) and point.t is the time reached; the
