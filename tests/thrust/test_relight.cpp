@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <boost/math/tools/toms748_solve.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -105,9 +106,11 @@ const auto numerical = [](const polar_point& p, double t) { return integrate(p, 
 // multipliers relative to their size. Tolerance 1e-9 (the figure): RKF78 at 1e-14 over at
 // most one revolution and the root located to ~1e-15 contribute ~1e-12; a wrong root or rule is
 // off by O(1).
-void expect_matches(const relight_result& r, const polar_point& cutoff, const polar_point& ref,
-                    double period, double tol = 1e-9) {
-  ASSERT_EQ(r.status, relight_status::found) << r.reason;
+// Returns the largest of the three normalised differences (for the figures in docs/VALIDATION.md).
+double expect_matches(const relight_result& r, const polar_point& cutoff, const polar_point& ref,
+                      double period, double tol = 1e-9) {
+  EXPECT_EQ(r.status, relight_status::found) << r.reason;
+  if (r.status != relight_status::found) return 1;
   EXPECT_LE(std::abs(r.point.t - ref.t), tol * period) << to_string(r.rule);
   EXPECT_LE(std::abs(r.duration - (ref.t - cutoff.t)), tol * period);
   EXPECT_LE(std::abs(r.polar_angle - (ref.x(polar::theta) - cutoff.x(polar::theta))), tol);
@@ -118,7 +121,18 @@ void expect_matches(const relight_result& r, const polar_point& cutoff, const po
       << to_string(r.rule) << "\n"
       << r.point.lambda.transpose() << "\n"
       << ref.lambda.transpose();
+  return std::max({std::abs(r.point.t - ref.t) / period, (r.point.x - ref.x).norm() / ref.x.norm(),
+                   (r.point.lambda - ref.lambda).norm() / ref.lambda.norm()});
 }
+
+// The worst difference of a test, printed for docs/VALIDATION.md.
+struct worst {
+  const char* what;
+  double value = 0;
+  int count = 0;
+  void add(double v) { value = std::max(value, v), ++count; }
+  ~worst() { std::printf("%s: %d relights, worst normalised difference %.2g\n", what, count, value); }
+};
 
 // A random cutoff: the sign of f is chosen so that the signal falls (by the seed's test), the
 // reference then confirms it. P0 > 0 or < 0, R0 / P0 spread over [-3, 3].
@@ -187,6 +201,7 @@ TEST(Relight, SeedCaseOneIsARisingSignalNotACutoff) {
 }
 
 TEST(Relight, NearCircularCoastsMatchNumericalPropagation) {
+  worst w{"near-circular, e = 1e-3 ... 1e-10"};
   std::mt19937_64 rng(3);
   for (const double e : {1e-3, 1e-5, 1e-7, 1e-10}) {
     for (int i = 0; i < trials(8, 3); ++i) {
@@ -196,7 +211,7 @@ TEST(Relight, NearCircularCoastsMatchNumericalPropagation) {
       const double period = period_of(p);
       const auto ref = next_zero(p, period, numerical);
       ASSERT_TRUE(ref.has_value());
-      expect_matches(r, p, *ref, period);
+      w.add(expect_matches(r, p, *ref, period));
     }
   }
 }
@@ -238,6 +253,7 @@ TEST(Relight, CircularCoastIsTheLimit8a) {
   // A numerically circular coast (e at rounding level) against propagation, the anomaly read from
   // the primer direction.
   int circular = 0;
+  worst w{"circular (e at rounding level)"};
   for (const double f : {-2.0, 1.0}) {
     for (const double rho : {-0.5, 0.9, 1.4, 2.5}) {
       const polar_point p = make_cutoff(1.2, 0, f, 0.7, 0.7 * rho);
@@ -246,7 +262,7 @@ TEST(Relight, CircularCoastIsTheLimit8a) {
       ++circular;
       const auto ref = next_zero(p, period_of(p), numerical);
       ASSERT_TRUE(ref.has_value());
-      expect_matches(r, p, *ref, period_of(p));
+      w.add(expect_matches(r, p, *ref, period_of(p)));
     }
   }
   EXPECT_GE(circular, 4);
@@ -254,6 +270,7 @@ TEST(Relight, CircularCoastIsTheLimit8a) {
 
 TEST(Relight, VanishingP0IsTheLimit8b) {
   // P0 -> 0: sigma -> infinity, cos f'' beyond 1, the relight symmetric, f_r = -f_c.
+  worst w{"P0 = 1e-2 ... 0"};
   for (const double e : {0.1, 0.5}) {
     for (const double P0 : {1e-2, 1e-5, 1e-8, 0.0}) {
       const double fc = -1.1, R0 = 0.8;
@@ -266,7 +283,7 @@ TEST(Relight, VanishingP0IsTheLimit8b) {
       const relight_result r = next_relight(p, engine);
       const auto ref = next_zero(p, period_of(p), numerical);
       ASSERT_TRUE(ref.has_value());
-      expect_matches(r, p, *ref, period_of(p));
+      w.add(expect_matches(r, p, *ref, period_of(p)));
     }
     // With P0 = 0 the signal falls only before the pericentre (f_c < 0, seed 8b).
     EXPECT_EQ(relight_anomaly(e, 1.1, 0.0, 0.8, 1).status, relight_status::not_applicable);
@@ -366,6 +383,7 @@ TEST(Relight, NumericalFallbackAgreesWithTheClosedForm) {
   std::mt19937_64 rng(13);
   relight_options o;
   o.closed_form = false;
+  worst w{"fallback (RKF78 1e-13) against the closed form"};
   for (int i = 0; i < trials(20, 5); ++i) {
     const sample s = random_cutoff(rng, 0.05, 0.8);
     const polar_point p = make_cutoff(s.rp, s.e, s.f, s.P0, s.R0);
@@ -373,7 +391,7 @@ TEST(Relight, NumericalFallbackAgreesWithTheClosedForm) {
     const relight_result num = next_relight(p, engine, o);
     ASSERT_EQ(num.status, relight_status::found) << num.reason;
     EXPECT_EQ(num.rule, relight_rule::numerical);
-    expect_matches(num, p, closed.point, period_of(p));
+    w.add(expect_matches(num, p, closed.point, period_of(p)));
   }
 }
 
@@ -401,6 +419,7 @@ TEST(Relight, PrescribedAngleOrTimeUsesTheFallbackAgainstSection7) {
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> u(-1, 1);
   int found = 0;
+  worst w{"prescribed angle / time: fallback against section 7 + bracketing"};
   for (int i = 0; i < trials(40, 10); ++i) {
     const sample s = random_cutoff(rng, 0.05, 0.7);
     polar_point p = make_cutoff(s.rp, s.e, s.f, s.P0, s.R0);
@@ -426,7 +445,7 @@ TEST(Relight, PrescribedAngleOrTimeUsesTheFallbackAgainstSection7) {
     }
     ASSERT_TRUE(ref.has_value());
     EXPECT_EQ(r.rule, relight_rule::numerical);
-    expect_matches(r, p, *ref, period_of(p));
+    w.add(expect_matches(r, p, *ref, period_of(p)));
     ++found;
   }
   EXPECT_GE(found, trials(40, 10) / 4);
