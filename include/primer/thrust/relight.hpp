@@ -38,11 +38,20 @@
 // has a signal that is negative all round and touches zero once a revolution: it coasts forever.
 //
 // Numerical fallback (angle or time prescribed, lambda_theta or H != 0, or options.closed_form
-// false): the coast is integrated by integrate_coast (RKF78) with a rising event on Hbar_1, the
-// zero located by TOMS 748 (Boost.Math) on the dense output, up to max_revolutions osculating
-// periods.
+// false): the coast is integrated by integrate_coast (RKF78) with events on Hbar_1 rising and on
+// its extrema, up to max_revolutions osculating periods; the zero is located by TOMS 748
+// (Boost.Math), on the dense output, or between a minimum and a positive maximum when a short
+// positive arc fell inside one step. Hyperbolic coasts (energy >= 0) are not_applicable.
 //
-// Units and variables of thrust/polar.hpp; multipliers in the seed's Mayer form (coast.hpp).
+// Units and variables of thrust/polar.hpp; multipliers in the seed's Mayer form (coast.hpp). The
+// point's H field must be finite but is not used: on a coast H = H0 of eq. (3.2), computed from
+// (x, lambda); the returned point carries that H0.
+//
+// Use (a shooting solver jumping a coast):
+//   const relight_result r = next_relight(cutoff_point, engine);
+//   if (r.status == relight_status::found) resume_thrust(r.point);  // t, x, lambda at relight
+//   else if (r.status == relight_status::no_relight) coast_to_the_end();  // r.reason says why
+//   else report(r.reason);  // not a cutoff, or outside the domain
 #include <string>
 
 #include "primer/thrust/coast.hpp"
