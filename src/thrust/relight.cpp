@@ -329,21 +329,16 @@ relight_result next_relight(const polar_point& p, const rocket& engine,
   const double H0 = polar_h0<double>(p.x, p.lambda);
   const bool free_free = std::abs(p.lambda(polar::theta)) <= opt.zero_tol * scale &&
                          std::abs(H0) <= opt.zero_tol * scale;
-  if (!(p.x(polar::u_theta) > 0)) {
-    if (!opt.closed_form || !free_free) return numerical_relight(p, engine, opt);
-    return not_applicable("retrograde or radial coast (u_theta <= 0): the orbital-linear "
-                          "variables (7.1) need u_theta > 0");
+  // The closed form needs the orbital-linear variables (7.1), u_theta > 0, and an elliptic coast.
+  const double energy = 0.5 * p.x.segment<2>(polar::u_r).squaredNorm() - 1 / p.x(polar::r);
+  if (!opt.closed_form || !free_free || !(p.x(polar::u_theta) > 0) || !(energy < 0)) {
+    return numerical_relight(p, engine, opt);
   }
-  if (!opt.closed_form || !free_free) return numerical_relight(p, engine, opt);
 
   polar_point q = p;
   q.H = H0;
   const orbital_linear_point o = to_orbital_linear(q);
   const cutoff_reading c = read_cutoff(o);
-  if (!(c.e < 1)) {
-    return not_applicable("the coast is not elliptic (e = " + format_number(c.e) +
-                          "): the relight formulas need 0 <= e < 1");
-  }
   relight_result res = relight_anomaly(c.e, c.f, c.P0, c.R0, sgn(o.u_r));
   if (res.status != relight_status::found) return res;
 

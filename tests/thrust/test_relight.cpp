@@ -413,6 +413,29 @@ TEST(Relight, NumericalFallbackFindsAShortPositiveArcInsideOneStep) {
   }
 }
 
+TEST(Relight, RetrogradeCoastIsTheMirrorImageOfAPrograde) {
+  // theta -> -theta, u_theta -> -u_theta with lambda_theta, lambda_u_theta negated maps the polar
+  // system onto itself: the retrograde cutoff (fallback, u_theta < 0 has no z of eq. 7.1) relights
+  // after the same time as the prograde one (closed form), at the mirrored point.
+  std::mt19937_64 rng(19);
+  for (int i = 0; i < trials(6, 3); ++i) {
+    const sample s = random_cutoff(rng, 0.1, 0.7);
+    const polar_point p = make_cutoff(s.rp, s.e, s.f, s.P0, s.R0);
+    polar_point m = p;
+    for (const int k : {polar::theta, polar::u_theta}) {
+      m.x(k) = -p.x(k);
+      m.lambda(k) = -p.lambda(k);
+    }
+    const relight_result a = next_relight(p, engine), b = next_relight(m, engine);
+    ASSERT_EQ(b.status, relight_status::found) << b.reason;
+    EXPECT_EQ(b.rule, relight_rule::numerical);
+    EXPECT_LE(std::abs(b.duration - a.duration), 1e-9 * period_of(p));
+    EXPECT_TRUE(near(b.polar_angle, -a.polar_angle, 1e-9));
+    EXPECT_TRUE(near(b.point.x(polar::u_theta), -a.point.x(polar::u_theta), 1e-9));
+    EXPECT_TRUE(near(b.point.x(polar::u_r), a.point.x(polar::u_r), 1e-9, 1e-12));
+  }
+}
+
 TEST(Relight, PrescribedAngleOrTimeUsesTheFallbackAgainstSection7) {
   // lambda_theta != 0 or H != 0: no closed relight; the fallback against section 7's closed-form
   // coast (coast_at) with this file's bracketing.

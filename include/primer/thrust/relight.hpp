@@ -37,8 +37,8 @@
 // No relight: a cutoff exactly at an apse (u_r = 0) whose other root lies beyond the opposite apse
 // has a signal that is negative all round and touches zero once a revolution: it coasts forever.
 //
-// Numerical fallback (angle or time prescribed, lambda_theta or H != 0, or options.closed_form
-// false): the coast is integrated by integrate_coast (RKF78) with events on Hbar_1 rising and on
+// Numerical fallback (angle or time prescribed, lambda_theta or H != 0, a retrograde coast
+// u_theta <= 0, or options.closed_form false): the coast is integrated by integrate_coast (RKF78) with events on Hbar_1 rising and on
 // its extrema, up to max_revolutions osculating periods; the zero is located by TOMS 748
 // (Boost.Math), on the dense output, or between a minimum and a positive maximum when a short
 // positive arc fell inside one step. Hyperbolic coasts (energy >= 0) are not_applicable.
@@ -110,7 +110,7 @@ struct relight_result {
 // The next relight after the cutoff `cutoff` (Hbar_1 = 0 there, to cutoff_tol; the thrust just
 // switched off). Throws primer::input_error for non-finite input, r <= 0, mu <= 0, an invalid
 // engine or options, or |Hbar_1| above cutoff_tol (field "lambda_mu"). A point where the signal
-// rises, a hyperbolic or retrograde coast, or a vanishing primer vector give not_applicable.
+// rises, a hyperbolic coast, or a vanishing primer vector give not_applicable.
 relight_result next_relight(const polar_point& cutoff, const rocket& engine,
                             const relight_options& options = {});
 
