@@ -80,7 +80,8 @@ const char* to_string(relight_rule r);
 
 struct relight_options {
   // The closed form is used when |lambda_theta| and |H0| are at most zero_tol * |lambda| (lambda the
-  // first four multipliers): free polar angle and free time.
+  // first four multipliers): free polar angle and free time. The neglected lambda_theta, H move
+  // the relight by about as much, relative.
   double zero_tol = 1e-9;
   // The point must be a cutoff: |Hbar_1| <= cutoff_tol * (lambda + |mu lambda_mu / c|).
   double cutoff_tol = 1e-8;
