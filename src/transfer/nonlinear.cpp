@@ -1,0 +1,446 @@
+#include "primer/transfer/nonlinear.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include "primer/error.hpp"
+#include "primer/ode/variational.hpp"
+#include "primer/orbit/elements.hpp"
+#include "primer/orbit/kepler.hpp"
+#include "primer/transfer/elliptic_linear.hpp"
+#include "primer/transfer/lq.hpp"
+
+namespace primer::transfer {
+
+namespace {
+
+constexpr const char* context = "nonlinear_transfer";
+constexpr double pi = std::numbers::pi;
+constexpr double two_pi = 2.0 * std::numbers::pi;
+using vec3 = Eigen::Vector3d;
+using mat6 = Eigen::Matrix<double, 6, 6>;
+using vec12 = Eigen::Matrix<double, 12, 1>;
+using vec13 = Eigen::Matrix<double, 13, 1>;
+
+double wrap(double x) {
+  const double w = std::fmod(x, two_pi);
+  return w < 0.0 ? w + two_pi : w;
+}
+// x - 2 pi k nearest to ref.
+double unwrap_near(double x, double ref) { return x - two_pi * std::round((x - ref) / two_pi); }
+
+// Equinoctial elements (a, h = e sin w~, k = e cos w~, p = tan(i/2) sin raan, q = tan(i/2) cos
+// raan), regular for e < 1 and i < pi: the homotopy blends them linearly.
+struct equinoctial {
+  double a, h, k, p, q;
+};
+equinoctial to_equinoctial(const orbit_elements& el) {
+  const double w = el.raan + el.argp, t = std::tan(0.5 * el.i);
+  return {el.a, el.e * std::sin(w), el.e * std::cos(w), t * std::sin(el.raan),
+          t * std::cos(el.raan)};
+}
+equinoctial blend(const equinoctial& x, const equinoctial& y, double s) {
+  auto mix = [s](double u, double v) { return u + s * (v - u); };
+  return {mix(x.a, y.a), mix(x.h, y.h), mix(x.k, y.k), mix(x.p, y.p), mix(x.q, y.q)};
+}
+
+// A point of an orbit given by its mean longitude l, with dX/dl and d2X/dl2 (mu = 1).
+struct curve_point {
+  vec6 x, dx, ddx;
+};
+vec6 kepler_field(const vec6& x) {
+  const vec3 r = x.head<3>();
+  const double r2 = r.squaredNorm();
+  vec6 f;
+  f << x.tail<3>(), -r / (r2 * std::sqrt(r2));
+  return f;
+}
+curve_point point_on(const equinoctial& q, double l) {
+  const double e = std::hypot(q.h, q.k);
+  const double w = std::atan2(q.h, q.k);  // longitude of perigee (0 when e = 0)
+  const double t = std::hypot(q.p, q.q);
+  const double raan = std::atan2(q.p, q.q);
+  const double nu = orbit::true_from_mean(l - w, e);
+  const orbit::state3 s =
+      orbit::to_state(orbit::elements3{q.a, e, 2.0 * std::atan(t), raan, w - raan, nu}, 1.0);
+  curve_point c;
+  c.x << s.r, s.v;
+  const double n = std::pow(q.a, -1.5);
+  const vec6 f = kepler_field(c.x);
+  c.dx = f / n;
+  // Df f = [g(r); G v], G = (3 r r^T / r^2 - I) / r^3.
+  const vec3 r = s.r, v = s.v;
+  const double r2 = r.squaredNorm(), r3 = r2 * std::sqrt(r2);
+  vec6 dff;
+  dff << f.tail<3>(), (3.0 * r * r.dot(v) / r2 - v) / r3;
+  c.ddx = dff / (n * n);
+  return c;
+}
+
+// The rotating frame of transfer/rotating_frame.hpp at a point O (i along-track, j radial, k =
+// i x j): the Jacobian M of xi = (x, x', y, y', z, z') with respect to the inertial (r, v), for
+// rho = R (r - r_O), rho' = R (v - v_O - omega x (r - r_O)), omega = h / |r_O|^2.
+mat6 frame_jacobian(const vec6& o) {
+  const vec3 r = o.head<3>(), v = o.tail<3>();
+  const vec3 h = r.cross(v);
+  const vec3 j = r.normalized();
+  const vec3 i = h.normalized().cross(j);
+  const vec3 k = i.cross(j);
+  Eigen::Matrix3d rot;
+  rot.row(0) = i;
+  rot.row(1) = j;
+  rot.row(2) = k;
+  const vec3 w = h / r.squaredNorm();
+  Eigen::Matrix3d wx;
+  wx << 0.0, -w(2), w(1), w(2), 0.0, -w(0), -w(1), w(0), 0.0;
+  const Eigen::Matrix3d rw = rot * wx;
+  mat6 m = mat6::Zero();
+  for (int c = 0; c < 3; ++c) {
+    m.block<1, 3>(2 * c, 0) = rot.row(c);
+    m.block<1, 3>(2 * c + 1, 0) = -rw.row(c);
+    m.block<1, 3>(2 * c + 1, 3) = rot.row(c);
+  }
+  return m;
+}
+
+// The problem in normalised units (a0 = 1, mu = 1, n0 = 1).
+struct normalised {
+  orbit_elements initial, target;
+  equinoctial q0, q1;
+  transfer_target kind;
+  double tau0, tf;
+  vec6 x0;                // O at tau0: the departure state
+  vec6 o_f;               // O at tauf
+  double l_o = 0.0;       // mean longitude of O at tauf (initial orbit)
+  double l_body = 0.0;    // rendezvous: the body's mean longitude at tauf, unwrapped near l_o
+  double w_target = 0.0;  // the target's raan + argp
+};
+
+vec6 state_on(const orbit_elements& el, double mean_anomaly) {
+  const orbit::state3 s = orbit::to_state(
+      orbit::elements3{el.a, el.e, el.i, el.raan, el.argp,
+                       orbit::true_from_mean(mean_anomaly, el.e)},
+      1.0);
+  vec6 x;
+  x << s.r, s.v;
+  return x;
+}
+
+normalised normalise(const nonlinear_problem& pb) {
+  normalised c;
+  const double a0 = pb.initial_orbit.a;
+  c.initial = pb.initial_orbit;
+  c.initial.a = 1.0;
+  c.target = pb.target_orbit;
+  c.target.a = pb.target_orbit.a / a0;
+  c.q0 = to_equinoctial(c.initial);
+  c.q1 = to_equinoctial(c.target);
+  c.kind = pb.target;
+  c.tau0 = pb.tau0;
+  c.tf = pb.tau0 + pb.T;
+  c.x0 = state_on(c.initial, c.tau0);
+  c.o_f = state_on(c.initial, c.tf);
+  c.l_o = c.initial.raan + c.initial.argp + c.tf;
+  c.w_target = c.target.raan + c.target.argp;
+  const double n_t = std::pow(c.target.a, -1.5);
+  c.l_body = unwrap_near(c.w_target + pb.target_phase + n_t * c.tf, c.l_o);
+  return c;
+}
+
+// z(tauf) and its sensitivity to p(tau0), by the variational equations (AD Jacobian).
+struct shot {
+  bool ok = false;
+  vec12 z;
+  Eigen::Matrix<double, 12, 6> s;
+};
+shot propagate_with_sensitivity(const normalised& c, const vec6& p0, const ode::options& opt) {
+  constexpr int dim = 12 + 72;
+  auto f = [](const auto&, const auto& z) { return extremal_rhs(z); };
+  auto rhs = [&f](double t, const ode::vec<dim>& y, ode::vec<dim>& dy) {
+    vec12 fz;
+    Eigen::Matrix<double, 12, 12> jac;
+    ode::value_and_jacobian<12>(f, t, vec12(y.head<12>()), fz, jac);
+    dy.head<12>() = fz;
+    Eigen::Map<const Eigen::Matrix<double, 12, 6>> s(y.data() + 12);
+    Eigen::Map<Eigen::Matrix<double, 12, 6>>(dy.data() + 12).noalias() = jac * s;
+  };
+  ode::vec<dim> y0 = ode::vec<dim>::Zero();
+  y0.head<6>() = c.x0;
+  y0.segment<6>(6) = p0;
+  Eigen::Map<Eigen::Matrix<double, 12, 6>> s0(y0.data() + 12);
+  s0.bottomRows<6>().setIdentity();
+  const auto out = ode::integrate<dim>(rhs, c.tau0, y0, c.tf, opt);
+  shot res;
+  res.ok = out.status == ode::status::completed && out.x.allFinite();
+  res.z = out.x.head<12>();
+  res.s = Eigen::Map<const Eigen::Matrix<double, 12, 6>>(out.x.data() + 12);
+  return res;
+}
+
+// The shooting function at homotopy parameter s (s = 1: the problem itself). Unknowns [p0] for a
+// rendezvous, [p0; l] for an orbit.
+struct shooting_function {
+  const normalised& c;
+  double s;
+  const ode::options& opt;
+
+  bool operator()(const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* jac) const {
+    if (!y.allFinite()) return false;
+    const shot sh = propagate_with_sensitivity(c, y.head<6>(), opt);
+    if (!sh.ok) return false;
+    const equinoctial q = blend(c.q0, c.q1, s);
+    const bool orbit = c.kind == transfer_target::orbit;
+    const double l = orbit ? y(6) : c.l_o + s * (c.l_body - c.l_o);
+    const curve_point cp = point_on(q, l);
+    F.resize(orbit ? 7 : 6);
+    F.head<6>() = sh.z.head<6>() - cp.x;
+    if (orbit) F(6) = sh.z.tail<6>().dot(cp.dx);
+    if (jac) {
+      jac->setZero(F.size(), F.size());
+      jac->topLeftCorner<6, 6>() = sh.s.topRows<6>();
+      if (orbit) {
+        jac->block<6, 1>(0, 6) = -cp.dx;
+        jac->block<1, 6>(6, 0) = cp.dx.transpose() * sh.s.bottomRows<6>();
+        (*jac)(6, 6) = sh.z.tail<6>().dot(cp.ddx);
+      }
+    }
+    return F.allFinite();
+  }
+};
+
+double hamiltonian_of(const vec12& z) {
+  const vec3 r = z.head<3>(), v = z.segment<3>(3), pr = z.segment<3>(6), pv = z.tail<3>();
+  const double r2 = r.squaredNorm();
+  return pr.dot(v) - pv.dot(r) / (r2 * std::sqrt(r2)) + 0.5 * pv.squaredNorm();
+}
+
+}  // namespace
+
+const char* to_string(transfer_target t) {
+  switch (t) {
+    case transfer_target::rendezvous:
+      return "rendezvous";
+    case transfer_target::orbit:
+      return "orbit";
+  }
+  return "unknown";
+}
+
+transfer_target transfer_target_from_string(std::string_view name, std::string_view field) {
+  if (name == "rendezvous") return transfer_target::rendezvous;
+  if (name == "orbit") return transfer_target::orbit;
+  throw_input_error(context, field, "'rendezvous' or 'orbit'", "'" + std::string(name) + "'");
+}
+
+void orbit_elements::validate(std::string_view ctx, std::string_view name) const {
+  const std::string n(name);
+  require_finite(ctx, n + ".a", a);
+  if (!(a > 0.0)) throw_input_error(ctx, n + ".a", "> 0", a);
+  require_finite(ctx, n + ".e", e);
+  if (e < 0.0 || e >= 1.0) throw_input_error(ctx, n + ".e", "in [0, 1)", e);
+  require_finite(ctx, n + ".i", i);
+  if (i < 0.0 || i >= pi) throw_input_error(ctx, n + ".i", "in [0, pi)", i);
+  require_finite(ctx, n + ".raan", raan);
+  require_finite(ctx, n + ".argp", argp);
+}
+
+void nonlinear_problem::validate() const {
+  require_finite(context, "mu", mu);
+  if (!(mu > 0.0)) throw_input_error(context, "mu", "> 0", mu);
+  initial_orbit.validate(context, "initial_orbit");
+  target_orbit.validate(context, "target_orbit");
+  if (target != transfer_target::rendezvous && target != transfer_target::orbit)
+    throw_input_error(context, "target", "'rendezvous' or 'orbit'",
+                      std::to_string(static_cast<int>(target)));
+  require_finite(context, "target_phase", target_phase);
+  require_finite(context, "T", T);
+  if (!(T > 0.0)) throw_input_error(context, "T", "> 0", T);
+  require_finite(context, "tau0", tau0);
+}
+
+linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt) {
+  pb.validate();
+  const normalised c = normalise(pb);
+  linear_start out;
+  const elliptic_linear model{c.initial.e};
+  const mat6 m0 = frame_jacobian(c.x0), mf = frame_jacobian(c.o_f);
+  lq_problem<6> q;
+  q.tau0 = c.tau0;
+  q.T = pb.T;
+  q.c = mat6::Identity();
+  lq_options lo;
+  lo.verify = false;
+  const bool orbit = c.kind == transfer_target::orbit;
+  // Orbit: start at the target point in the direction of O (a scan of the target orbit), then
+  // re-linearise about the arrival point each linear solve finds.
+  double l = c.l_body;
+  if (orbit) {
+    const vec3 ro = c.o_f.head<3>().normalized();
+    double best = -2.0;
+    constexpr int scan = 72;
+    for (int k = 0; k < scan; ++k) {
+      const double lk = c.l_o + two_pi * k / scan;
+      const double cosine = point_on(c.q1, lk).x.head<3>().normalized().dot(ro);
+      if (cosine > best) {
+        best = cosine;
+        l = lk;
+      }
+    }
+  }
+  const int passes = orbit ? std::max(1, opt.linear_iterations) : 1;
+  for (int k = 0; k < passes; ++k) {
+    const curve_point cp = point_on(c.q1, l);
+    q.d = mf * (cp.x - c.o_f);
+    if (orbit) {
+      q.dq = mf * cp.dx;
+    } else {
+      q.dq.resize(6, 0);
+    }
+    const auto sol = solve_lq(model, q, lo);
+    out.status = sol.summary.status;
+    if (out.status != solve::status::optimal) return out;
+    out.cost = sol.cost;
+    out.p0 = m0.transpose() * sol.p_initial;
+    if (!orbit) break;
+    const double dl = sol.q(0);
+    l += dl;
+    if (std::abs(dl) < 1e-10) break;
+  }
+  out.arrival_longitude = l;
+  return out;
+}
+
+nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_options& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  pb.validate();
+  const normalised c = normalise(pb);
+  nonlinear_solution sol;
+  sol.target = pb.target;
+  sol.tau0 = c.tau0;
+  sol.tauf = c.tf;
+  solve::summary& sum = sol.summary;
+  auto finish = [&](solve::status st, std::string reason) {
+    sum.status = st;
+    sum.reason = std::move(reason);
+    sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return sol;
+  };
+  const bool orbit = c.kind == transfer_target::orbit;
+  const int unknowns = orbit ? 7 : 6;
+  auto newton = [&](double s, const Eigen::VectorXd& guess) {
+    const shooting_function f{c, s, opt.integration};
+    auto r = solve::solve_nonlinear(
+        [&f](const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return f(y, F, J); },
+        guess, opt.newton);
+    sum.iterations += r.iterations;
+    sum.evaluations += r.evaluations;
+    return r;
+  };
+
+  // Stage 1: the linear start and Newton from it.
+  const linear_start lin = solve_linear_start(pb, opt);
+  sol.linear_cost = lin.cost;
+  Eigen::VectorXd y(unknowns);
+  bool converged = false;
+  if (lin.status == solve::status::optimal) {
+    Eigen::VectorXd y0(unknowns);
+    y0.head<6>() = lin.p0;
+    if (orbit) y0(6) = lin.arrival_longitude;
+    const auto r = newton(1.0, y0);
+    sol.stages.push_back("linear start (Tschauner-Hempel LQ, J = " + format_number(lin.cost) +
+                         "), Newton: " + solve::to_string(r.status) + " in " +
+                         std::to_string(r.iterations) + " iterations, |F| = " +
+                         format_number(r.residual_norm));
+    converged = r.status == solve::nonlinear_status::converged;
+    if (converged) y = r.y;
+  } else {
+    sol.stages.push_back(std::string("linear start failed: ") + solve::to_string(lin.status));
+  }
+  // Stage 2: homotopy in the boundary conditions from the initial orbit (a = 0) to the target.
+  if (!converged && opt.allow_continuation) {
+    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
+    if (orbit) y0(6) = c.l_o;
+    const auto path = solve::continue_path(newton, 0.0, 1.0, y0, opt.continuation);
+    sum.continuation_steps += path.steps;
+    sol.continued = true;
+    sol.stages.push_back("homotopy in the boundary conditions: " + std::to_string(path.steps) +
+                         " steps, " + std::to_string(path.failures) + " rejected, reached s = " +
+                         format_number(path.lambda));
+    converged = path.success;
+    if (converged) y = path.y;
+  }
+  if (!converged)
+    return finish(solve::status::not_converged,
+                  "shooting did not converge from the linear start" +
+                      std::string(opt.allow_continuation ? " nor along the homotopy" : ""));
+
+  // Final propagation with dense output and the evidence of optimality.
+  sol.p0 = y.head<6>();
+  auto rhs = [](double, const vec13& w, vec13& dw) {
+    const vec12 z = w.head<12>();
+    dw.head<12>() = extremal_rhs(z);
+    dw(12) = 0.5 * z.tail<3>().squaredNorm();
+  };
+  vec13 w0;
+  w0 << c.x0, sol.p0, 0.0;
+  auto traj = std::make_shared<ode::dense_trajectory<13>>();
+  const auto out = ode::integrate<13>(rhs, c.tau0, w0, c.tf, opt.integration, {}, traj.get());
+  sol.m_path = traj;
+  if (out.status != ode::status::completed)
+    return finish(solve::status::error,
+                  std::string("the final propagation failed: ") + ode::to_string(out.status));
+  sol.cost = out.x(12);
+  sol.hamiltonian = hamiltonian_of(w0.head<12>());
+  for (const auto& st : traj->steps())
+    sum.hamiltonian_drift =
+        std::max(sum.hamiltonian_drift, std::abs(hamiltonian_of(st.x.head<12>()) - sol.hamiltonian));
+  sum.hamiltonian_drift = std::max(
+      sum.hamiltonian_drift, std::abs(hamiltonian_of(out.x.head<12>()) - sol.hamiltonian));
+  const vec12 zf = out.x.head<12>();
+  const double l = orbit ? y(6) : c.l_body;
+  const curve_point cp = point_on(c.q1, l);
+  sol.terminal_residual = (zf.head<6>() - cp.x).norm();
+  if (orbit) {
+    const double scale = std::max(zf.tail<6>().norm() * cp.dx.norm(), 1e-300);
+    sol.transversality_residual = std::abs(zf.tail<6>().dot(cp.dx)) / scale;
+    // d2J/dl2 = X'^T P_p X_p^{-1} X' + p_f . X'' (the Schur complement of the shooting Jacobian).
+    const shot sh = propagate_with_sensitivity(c, sol.p0, opt.integration);
+    const Eigen::Matrix<double, 6, 6> xp = sh.s.topRows<6>(), pp = sh.s.bottomRows<6>();
+    sol.arrival_curvature =
+        cp.dx.dot(pp * xp.partialPivLu().solve(cp.dx)) + zf.tail<6>().dot(cp.ddx);
+  }
+  const double m = l - c.w_target;
+  sol.arrival_mean_anomaly = wrap(m);
+  sol.arrival_true_anomaly = wrap(orbit::true_from_mean(m, c.target.e));
+  const vec3 ro = c.o_f.head<3>(), rf = zf.head<3>();
+  const vec3 h0 = c.x0.head<3>().cross(c.x0.tail<3>()).normalized();
+  sol.delta_theta = std::atan2(h0.dot(ro.cross(rf)), ro.dot(rf));
+  Eigen::VectorXd F;
+  shooting_function{c, 1.0, opt.integration}(y, F, nullptr);
+  sum.residual_norm = F.norm();
+  if (orbit && !(sol.arrival_curvature > 0.0))
+    return finish(solve::status::not_converged,
+                  "the arrival point is a stationary point of J along the target orbit that is "
+                  "not a minimum (d2J/dl2 = " + format_number(sol.arrival_curvature) + ")");
+  return finish(solve::status::optimal,
+                std::string("indirect shooting on the inverse-square extremal from the linear "
+                            "(Tschauner-Hempel) start") +
+                    (sol.continued ? " and homotopy in the boundary conditions" : ""));
+}
+
+vec13 nonlinear_solution::point(double tau) const {
+  if (!m_path) throw std::logic_error("nonlinear_solution: no trajectory (the solve failed)");
+  return m_path->state(tau);
+}
+Eigen::Vector3d nonlinear_solution::control(double tau) const { return point(tau).segment<3>(9); }
+vec6 nonlinear_solution::state(double tau) const { return point(tau).head<6>(); }
+vec6 nonlinear_solution::costate(double tau) const { return point(tau).segment<6>(6); }
+double nonlinear_solution::hamiltonian_at(double tau) const {
+  return hamiltonian_of(point(tau).head<12>());
+}
+
+}  // namespace primer::transfer
