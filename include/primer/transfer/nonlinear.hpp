@@ -106,6 +106,9 @@ struct nonlinear_options {
     ode::options o;
     o.rtol = 1e-12;
     o.atol = 1e-12;
+    // A transfer takes tens to hundreds of steps; an iterate that dives at the attracting centre
+    // takes millions. Such a trial counts as a failed evaluation (Newton's trust region shrinks).
+    o.max_steps = 5000;
     return o;
   }();
   // Newton (Powell hybrid) on the shooting equations; tolerance on |F| in normalised units.
