@@ -181,6 +181,18 @@ shot propagate_with_sensitivity(const normalised& c, const vec6& p0, const ode::
   return res;
 }
 
+// z(tauf) alone.
+shot propagate(const normalised& c, const vec6& p0, const ode::options& opt) {
+  auto rhs = [](double, const vec12& z, vec12& dz) { dz = extremal_rhs(z); };
+  vec12 z0;
+  z0 << c.x0, p0;
+  const auto out = ode::integrate<12>(rhs, c.tau0, z0, c.tf, opt);
+  shot res;
+  res.ok = out.status == ode::status::completed && out.x.allFinite();
+  res.z = out.x;
+  return res;
+}
+
 // The shooting function at homotopy parameter s (s = 1: the problem itself). Unknowns [p0] for a
 // rendezvous, [p0; l] for an orbit.
 struct shooting_function {
@@ -190,7 +202,9 @@ struct shooting_function {
 
   bool operator()(const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* jac) const {
     if (!y.allFinite()) return false;
-    const shot sh = propagate_with_sensitivity(c, y.head<6>(), opt);
+    // The sensitivities only when the Jacobian is asked for (the hybrid method's other
+    // evaluations need F alone).
+    const shot sh = jac ? propagate_with_sensitivity(c, y.head<6>(), opt) : propagate(c, y.head<6>(), opt);
     if (!sh.ok) return false;
     const equinoctial q = blend(c.q0, c.q1, s);
     const bool orbit = c.kind == transfer_target::orbit;
@@ -291,22 +305,31 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
       }
     }
   }
-  const int passes = orbit ? std::max(1, opt.linear_iterations) : 1;
-  for (int k = 0; k < passes; ++k) {
-    const curve_point cp = point_on(c.q1, l);
+  // Phi(tauf, tau0) and the Gramian once; each pass re-solves the terminal equations only.
+  auto set_target = [&](double lk) {
+    const curve_point cp = point_on(c.q1, lk);
     q.d = mf * (cp.x - c.o_f);
     if (orbit) {
       q.dq = mf * cp.dx;
     } else {
       q.dq.resize(6, 0);
     }
-    const auto sol = solve_lq(model, q, lo);
-    out.status = sol.summary.status;
+  };
+  set_target(l);
+  lq_core<6> core = solve_lq_core(model, q, lo);
+  const int passes = orbit ? std::max(1, opt.linear_iterations) : 1;
+  for (int k = 0; k < passes; ++k) {
+    if (k > 0) {
+      set_target(l);
+      core.status = solve::status::optimal;
+      detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
+    }
+    out.status = core.status;
     if (out.status != solve::status::optimal) return out;
-    out.cost = sol.cost;
-    out.p0 = m0.transpose() * sol.p_initial;
+    out.cost = core.cost;
+    out.p0 = m0.transpose() * (core.phi.transpose() * (q.c.transpose() * core.nu));
     if (!orbit) break;
-    const double dl = sol.q(0);
+    const double dl = core.q(0);
     l += dl;
     if (std::abs(dl) < 1e-10) break;
   }
