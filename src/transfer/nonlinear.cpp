@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "primer/error.hpp"
@@ -226,6 +227,60 @@ struct shooting_function {
   }
 };
 
+// Newton's method with the exact Jacobian and backtracking on |F| (halving the step until |F|
+// falls, at most 12 times). Not solve::solve_nonlinear (Powell's hybrid, Eigen's hybrj port):
+// on coplanar transfers, whose out-of-plane residuals are exactly zero, its dogleg step reads
+// uninitialised memory (valgrind, Eigen 3.4 dogleg.h), and the outcome depended on the heap.
+solve::nonlinear_result damped_newton(const shooting_function& f, const Eigen::VectorXd& y0,
+                                      const solve::nonlinear_options& opt) {
+  solve::nonlinear_result res;
+  res.y = y0;
+  Eigen::VectorXd F, trial_f;
+  Eigen::MatrixXd J;
+  ++res.evaluations;
+  if (!f(res.y, F, &J)) {
+    res.status = solve::nonlinear_status::evaluation_failed;
+    res.residual_norm = std::numeric_limits<double>::infinity();
+    return res;
+  }
+  res.iterations = 1;
+  double norm = F.norm();
+  while (true) {
+    res.residual = F;
+    res.residual_norm = norm;
+    if (norm <= opt.tolerance) {
+      res.status = solve::nonlinear_status::converged;
+      return res;
+    }
+    if (res.iterations >= opt.max_iterations) {
+      res.status = solve::nonlinear_status::max_iterations;
+      return res;
+    }
+    const Eigen::VectorXd step = J.colPivHouseholderQr().solve(F);
+    double alpha = 1.0;
+    bool accepted = false;
+    for (int k = 0; k < 12 && !accepted; ++k, alpha *= 0.5) {
+      const Eigen::VectorXd y = res.y - alpha * step;
+      ++res.evaluations;
+      if (f(y, trial_f, nullptr) && trial_f.norm() < norm) {
+        res.y = y;
+        accepted = true;
+      }
+    }
+    if (!accepted) {
+      res.status = solve::nonlinear_status::no_progress;
+      return res;
+    }
+    ++res.evaluations;
+    ++res.iterations;
+    if (!f(res.y, F, &J)) {
+      res.status = solve::nonlinear_status::evaluation_failed;
+      return res;
+    }
+    norm = F.norm();
+  }
+}
+
 double hamiltonian_of(const vec12& z) {
   const vec3 r = z.head<3>(), v = z.segment<3>(3), pr = z.segment<3>(6), pv = z.tail<3>();
   const double r2 = r.squaredNorm();
@@ -337,71 +392,18 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
   return out;
 }
 
-nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_options& opt) {
-  const auto start = std::chrono::steady_clock::now();
-  pb.validate();
-  const normalised c = normalise(pb);
+namespace {
+
+// The solution of converged unknowns y with its evidence: the final propagation with dense output,
+// J, H drift, terminal and transversality residuals, d2J/dl2, the arrival point. Status optimal,
+// or not_converged when the arrival point is not a minimum along the target orbit.
+nonlinear_solution evaluate(const normalised& c, const Eigen::VectorXd& y, const nonlinear_options& opt) {
   nonlinear_solution sol;
-  sol.target = pb.target;
+  sol.target = c.kind;
   sol.tau0 = c.tau0;
   sol.tauf = c.tf;
   solve::summary& sum = sol.summary;
-  auto finish = [&](solve::status st, std::string reason) {
-    sum.status = st;
-    sum.reason = std::move(reason);
-    sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return sol;
-  };
   const bool orbit = c.kind == transfer_target::orbit;
-  const int unknowns = orbit ? 7 : 6;
-  auto newton = [&](double s, const Eigen::VectorXd& guess) {
-    const shooting_function f{c, s, opt.integration};
-    auto r = solve::solve_nonlinear(
-        [&f](const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return f(y, F, J); },
-        guess, opt.newton);
-    sum.iterations += r.iterations;
-    sum.evaluations += r.evaluations;
-    return r;
-  };
-
-  // Stage 1: the linear start and Newton from it.
-  const linear_start lin = solve_linear_start(pb, opt);
-  sol.linear_cost = lin.cost;
-  Eigen::VectorXd y(unknowns);
-  bool converged = false;
-  if (lin.status == solve::status::optimal) {
-    Eigen::VectorXd y0(unknowns);
-    y0.head<6>() = lin.p0;
-    if (orbit) y0(6) = lin.arrival_longitude;
-    const auto r = newton(1.0, y0);
-    sol.stages.push_back("linear start (Tschauner-Hempel LQ, J = " + format_number(lin.cost) +
-                         "), Newton: " + solve::to_string(r.status) + " in " +
-                         std::to_string(r.iterations) + " iterations, |F| = " +
-                         format_number(r.residual_norm));
-    converged = r.status == solve::nonlinear_status::converged;
-    if (converged) y = r.y;
-  } else {
-    sol.stages.push_back(std::string("linear start failed: ") + solve::to_string(lin.status));
-  }
-  // Stage 2: homotopy in the boundary conditions from the initial orbit (a = 0) to the target.
-  if (!converged && opt.allow_continuation) {
-    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
-    if (orbit) y0(6) = c.l_o;
-    const auto path = solve::continue_path(newton, 0.0, 1.0, y0, opt.continuation);
-    sum.continuation_steps += path.steps;
-    sol.continued = true;
-    sol.stages.push_back("homotopy in the boundary conditions: " + std::to_string(path.steps) +
-                         " steps, " + std::to_string(path.failures) + " rejected, reached s = " +
-                         format_number(path.lambda));
-    converged = path.success;
-    if (converged) y = path.y;
-  }
-  if (!converged)
-    return finish(solve::status::not_converged,
-                  "shooting did not converge from the linear start" +
-                      std::string(opt.allow_continuation ? " nor along the homotopy" : ""));
-
-  // Final propagation with dense output and the evidence of optimality.
   sol.p0 = y.head<6>();
   auto rhs = [](double, const vec13& w, vec13& dw) {
     const vec12 z = w.head<12>();
@@ -413,9 +415,11 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   auto traj = std::make_shared<ode::dense_trajectory<13>>();
   const auto out = ode::integrate<13>(rhs, c.tau0, w0, c.tf, opt.integration, {}, traj.get());
   sol.m_path = traj;
-  if (out.status != ode::status::completed)
-    return finish(solve::status::error,
-                  std::string("the final propagation failed: ") + ode::to_string(out.status));
+  if (out.status != ode::status::completed) {
+    sum.status = solve::status::error;
+    sum.reason = std::string("the final propagation failed: ") + ode::to_string(out.status);
+    return sol;
+  }
   sol.cost = out.x(12);
   sol.hamiltonian = hamiltonian_of(w0.head<12>());
   for (const auto& st : traj->steps())
@@ -445,14 +449,101 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   Eigen::VectorXd F;
   shooting_function{c, 1.0, opt.integration}(y, F, nullptr);
   sum.residual_norm = F.norm();
-  if (orbit && !(sol.arrival_curvature > 0.0))
-    return finish(solve::status::not_converged,
-                  "the arrival point is a stationary point of J along the target orbit that is "
-                  "not a minimum (d2J/dl2 = " + format_number(sol.arrival_curvature) + ")");
-  return finish(solve::status::optimal,
-                std::string("indirect shooting on the inverse-square extremal from the linear "
-                            "(Tschauner-Hempel) start") +
-                    (sol.continued ? " and homotopy in the boundary conditions" : ""));
+  if (orbit && !(sol.arrival_curvature > 0.0)) {
+    sum.status = solve::status::not_converged;
+    sum.reason = "the arrival point is a stationary point of J along the target orbit that is "
+                 "not a minimum (d2J/dl2 = " + format_number(sol.arrival_curvature) + ")";
+  } else {
+    sum.status = solve::status::optimal;
+  }
+  return sol;
+}
+
+}  // namespace
+
+nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_options& opt) {
+  const auto start = std::chrono::steady_clock::now();
+  pb.validate();
+  const normalised c = normalise(pb);
+  const bool orbit = c.kind == transfer_target::orbit;
+  const int unknowns = orbit ? 7 : 6;
+  solve::summary work;  // iterations over all stages
+  std::vector<std::string> stages;
+  auto newton = [&](double s, const Eigen::VectorXd& guess) {
+    auto r = damped_newton(shooting_function{c, s, opt.integration}, guess, opt.newton);
+    work.iterations += r.iterations;
+    work.evaluations += r.evaluations;
+    return r;
+  };
+  std::optional<nonlinear_solution> best;
+  std::string failure;
+  auto consider = [&](const Eigen::VectorXd& y, bool continued) {
+    nonlinear_solution s = evaluate(c, y, opt);
+    s.continued = continued;
+    if (s.summary.status != solve::status::optimal) {
+      stages.push_back(std::string(continued ? "homotopy" : "linear start") +
+                       " solution rejected: " + s.summary.reason);
+      failure = s.summary.reason;
+      if (!best) best = std::move(s);
+      return;
+    }
+    if (!best || best->summary.status != solve::status::optimal || s.cost < best->cost) best = std::move(s);
+  };
+
+  // Stage 1: the linear start and Newton from it.
+  const linear_start lin = solve_linear_start(pb, opt);
+  if (!opt.use_linear_start) {
+    stages.push_back("linear start computed (J = " + format_number(lin.cost) +
+                     ") but not used: use_linear_start is off");
+  } else if (lin.status == solve::status::optimal) {
+    Eigen::VectorXd y0(unknowns);
+    y0.head<6>() = lin.p0;
+    if (orbit) y0(6) = lin.arrival_longitude;
+    const auto r = newton(1.0, y0);
+    stages.push_back("linear start (Tschauner-Hempel LQ, J = " + format_number(lin.cost) +
+                     "), Newton: " + solve::to_string(r.status) + " in " +
+                     std::to_string(r.iterations) + " iterations, |F| = " +
+                     format_number(r.residual_norm));
+    if (r.status == solve::nonlinear_status::converged) consider(r.y, false);
+  } else {
+    stages.push_back(std::string("linear start failed: ") + solve::to_string(lin.status));
+  }
+  // Stage 2: homotopy in the boundary conditions from the initial orbit (a = 0) to the target,
+  // when stage 1 gave no optimal solution or when asked to compare.
+  const bool have = best && best->summary.status == solve::status::optimal;
+  if (opt.allow_continuation && (!have || opt.compare_homotopy)) {
+    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
+    if (orbit) y0(6) = c.l_o;
+    const auto path = solve::continue_path(newton, 0.0, 1.0, y0, opt.continuation);
+    work.continuation_steps += path.steps;
+    stages.push_back("homotopy in the boundary conditions: " + std::to_string(path.steps) +
+                     " steps, " + std::to_string(path.failures) + " rejected, reached s = " +
+                     format_number(path.lambda));
+    if (path.success) consider(path.y, true);
+  }
+
+  nonlinear_solution sol;
+  if (best) sol = std::move(*best);
+  sol.target = pb.target;
+  sol.tau0 = c.tau0;
+  sol.tauf = c.tf;
+  sol.linear_cost = lin.cost;
+  sol.stages = std::move(stages);
+  solve::summary& sum = sol.summary;
+  sum.iterations = work.iterations;
+  sum.evaluations = work.evaluations;
+  sum.continuation_steps = work.continuation_steps;
+  if (!best) {
+    sum.status = solve::status::not_converged;
+    sum.reason = "shooting did not converge from the linear start" +
+                 std::string(opt.allow_continuation ? " nor along the homotopy" : "");
+  } else if (sum.status == solve::status::optimal) {
+    sum.reason = std::string("indirect shooting on the inverse-square extremal from the ") +
+                 (sol.continued ? "homotopy in the boundary conditions"
+                                : "linear (Tschauner-Hempel) start");
+  }
+  sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sol;
 }
 
 vec13 nonlinear_solution::point(double tau) const {

@@ -270,6 +270,56 @@ TEST(NonlinearTransfer, OrbitTransferNeverCostsMoreThanARendezvous) {
   }
 }
 
+// The homotopy in the boundary conditions: from the initial orbit (a = 0 solves it) it reaches the
+// same Mars-Earth solution as Newton from the linear start; far from the linear regime (target
+// a = 3 a0, T = 4) the linear start leads to a stationary point that is a maximum along the
+// target orbit (d2J/dl2 < 0), which is rejected, and the homotopy gives the minimum; with
+// compare_homotopy the cheaper of two local minima is kept (a = 1.5 a0, T = 8).
+TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
+  const nonlinear_problem me = mars_earth(150.0, 3.0, true, false);
+  nonlinear_options only_homotopy;
+  only_homotopy.use_linear_start = false;
+  const auto a = solve_nonlinear(me), b = solve_nonlinear(me, only_homotopy);
+  ASSERT_EQ(a.summary.status, status::optimal) << a.summary.reason;
+  ASSERT_EQ(b.summary.status, status::optimal) << b.summary.reason;
+  EXPECT_FALSE(a.continued);
+  EXPECT_TRUE(b.continued);
+  EXPECT_TRUE(primer::test::near(b.cost, a.cost, 1e-10));
+  EXPECT_LT((b.p0 - a.p0).norm(), 1e-8 * a.p0.norm());
+
+  nonlinear_problem far;
+  far.initial_orbit = {1.0, 0.05, 0.0, 0.0, 0.0};
+  far.target_orbit = {3.0, 0.2, 0.3, 1.0, 2.0};
+  far.T = 4.0;
+  far.tau0 = 0.5;
+  nonlinear_options direct;
+  direct.allow_continuation = false;
+  const auto d = solve_nonlinear(far, direct);
+  EXPECT_EQ(d.summary.status, status::not_converged);
+  EXPECT_LT(d.arrival_curvature, 0.0);
+  const auto h = solve_nonlinear(far);
+  ASSERT_EQ(h.summary.status, status::optimal) << h.summary.reason;
+  EXPECT_TRUE(h.continued);
+  EXPECT_GT(h.arrival_curvature, 0.0);
+  EXPECT_LT(h.cost, d.cost);
+  const auto [hf, ef] = shape(h.state(h.tauf));
+  const auto [ht, et] = shape(target_state(far, 0.0));
+  EXPECT_LT((hf - ht).norm() + (ef - et).norm(), 1e-9);
+  EXPECT_LT(h.summary.hamiltonian_drift, 1e-10 * std::abs(h.hamiltonian) + 1e-12);
+
+  far.target_orbit.a = 1.5;
+  far.T = 8.0;
+  nonlinear_options both;
+  both.compare_homotopy = true;
+  const auto first = solve_nonlinear(far), best = solve_nonlinear(far, both);
+  ASSERT_EQ(first.summary.status, status::optimal) << first.summary.reason;
+  ASSERT_EQ(best.summary.status, status::optimal) << best.summary.reason;
+  EXPECT_LE(best.cost, first.cost);
+  EXPECT_GT(best.arrival_curvature, 0.0);
+  std::printf("a = 1.5, T = 8: linear start J = %.10f, best of both J = %.10f\n", first.cost,
+              best.cost);
+}
+
 // (d) Bad input throws input_error naming the field.
 TEST(NonlinearTransfer, BadInputNamesTheField) {
   using primer::test::input_error_message;

@@ -34,7 +34,7 @@
 // be > 0 at a minimum over the arrival point; it is reported. Derivations: docs/SEEDS.md,
 // "Nonlinear power-limited transfer".
 //
-// Method: indirect shooting, Powell's hybrid method (solve/nonlinear.hpp) on the 6 initial
+// Method: indirect shooting, Newton's method with backtracking (solve/nonlinear.hpp's result type) on the 6 initial
 // costates (and l for `orbit`), the Jacobian from the variational equations with the right-hand
 // side's Jacobian by forward automatic differentiation (ode/variational.hpp). Start, no user
 // guess: the exact linear solution about the initial orbit (the Tschauner-Hempel model of
@@ -111,16 +111,24 @@ struct nonlinear_options {
     o.max_steps = 5000;
     return o;
   }();
-  // Newton (Powell hybrid) on the shooting equations; tolerance on |F| in normalised units.
+  // Newton on the shooting equations: tolerance on |F| in normalised units, max_iterations
+  // Jacobians (step_bound unused).
   solve::nonlinear_options newton = [] {
     solve::nonlinear_options o;
     o.tolerance = 1e-10;
-    o.max_iterations = 40;
+    o.max_iterations = 40;  // Jacobians
     return o;
   }();
   solve::continuation_options continuation;
-  // Homotopy in the boundary conditions when Newton fails from the linear start.
+  // Newton from the linear start first (off: straight to the homotopy, e.g. to cross-check).
+  bool use_linear_start = true;
+  // Homotopy in the boundary conditions when Newton fails from the linear start (or converges to
+  // a stationary point that is not a minimum over the arrival point).
   bool allow_continuation = true;
+  // Also run the homotopy when the linear start converged, and keep the lower J: shooting finds
+  // a local extremal, and far from the linear regime (long T, orbits far apart) the one the
+  // linear start leads to need not be the cheapest (docs/VALIDATION.md).
+  bool compare_homotopy = false;
   // Orbit target: linear solves re-linearised about the arrival point they find (>= 1).
   int linear_iterations = 3;
 };
