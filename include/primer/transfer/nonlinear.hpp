@@ -34,8 +34,8 @@
 // be > 0 at a minimum over the arrival point; it is reported. Derivations: docs/SEEDS.md,
 // "Nonlinear power-limited transfer".
 //
-// Method: indirect shooting, Newton's method with backtracking (solve/nonlinear.hpp's result type) on the 6 initial
-// costates (and l for `orbit`), the Jacobian from the variational equations with the right-hand
+// Method: indirect shooting, Newton's method with backtracking (solve/nonlinear.hpp's result
+// type) on the 6 initial costates (and l for `orbit`), the Jacobian from the variational equations with the right-hand
 // side's Jacobian by forward automatic differentiation (ode/variational.hpp). Start, no user
 // guess: the exact linear solution about the initial orbit (the Tschauner-Hempel model of
 // transfer/elliptic_linear.hpp solved by the LQ engine, terminal state mapped exactly into its
@@ -44,8 +44,8 @@
 // (rotation and frame rate) at tau0. No length scale enters: the linear model is homogeneous, so
 // expressed in units of a0 it gives the a0-unit costate directly (in the rotating-frame model's
 // units l = a0 (1 - e0^2) the costate and J carry factors (1 - e0^2) and (1 - e0^2)^2). If Newton
-// fails from there, homotopy in the boundary conditions: the target's equinoctial elements
-// (a, e sin w~, e cos w~, tan(i/2) sin raan, tan(i/2) cos raan, w~ = raan + argp) and, for a
+// fails from there (or ends at a maximum of J along the target orbit), homotopy in the boundary
+// conditions: the target's equinoctial elements (a, e sin w~, e cos w~, tan(i/2) sin raan, tan(i/2) cos raan, w~ = raan + argp) and, for a
 // rendezvous, its mean longitude at tauf, blended from the initial orbit's (where a = 0 solves
 // it) to the target's, natural-parameter continuation (solve/continuation.hpp).
 #include <Eigen/Core>
