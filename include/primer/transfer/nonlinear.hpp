@@ -35,8 +35,9 @@
 // "Nonlinear power-limited transfer".
 //
 // Method: indirect shooting, Newton's method with backtracking (solve/nonlinear.hpp's result
-// type) on the 6 initial costates (and l for `orbit`), the Jacobian from the variational equations with the right-hand
-// side's Jacobian by forward automatic differentiation (ode/variational.hpp). Start, no user
+// type) on the 6 initial costates (and l for `orbit`), the Jacobian from the variational
+// equations with the right-hand side's Jacobian by forward automatic differentiation
+// (ode/variational.hpp). Start, no user
 // guess: the exact linear solution about the initial orbit (the Tschauner-Hempel model of
 // transfer/elliptic_linear.hpp solved by the LQ engine, terminal state mapped exactly into its
 // rotating frame; for `orbit` re-linearised about the arrival point it finds), its costate mapped
