@@ -204,23 +204,16 @@ bool integrate_transition(const Model& model, double tau0, double tauf, const od
   return out.status == ode::status::completed;
 }
 
-// W(tauf) = int Phi(tauf, s) B B^T Phi(tauf, s)^T ds by composite 20-point Gauss-Legendre.
-template <closed_form_transition Model>
-void quadrature_gramian(const Model& model, double tau0, double tauf, double panels_per_unit,
-                        matrix<Model::state_dim, Model::state_dim>& w) {
-  constexpr int n = Model::state_dim;
+// Composite 20-point Gauss-Legendre over [a, b] in `panels` equal panels: add(s, weight) for
+// every node.
+template <class Add>
+void gauss_legendre_panels(double a, double b, int panels, Add&& add) {
   using rule = boost::math::quadrature::gauss<double, 20>;
-  const int panels = std::max(1, static_cast<int>(std::ceil((tauf - tau0) * panels_per_unit)));
-  const double h = (tauf - tau0) / panels;
-  w.setZero();
+  const double h = (b - a) / panels;
   const auto& x = rule::abscissa();
   const auto& wt = rule::weights();
-  auto add = [&](double s, double weight) {
-    const matrix<n, Model::control_dim> g = model.transition(tauf, s) * model.b(s);
-    w.noalias() += weight * g * g.transpose();
-  };
   for (int k = 0; k < panels; ++k) {
-    const double mid = tau0 + (k + 0.5) * h;
+    const double mid = a + (k + 0.5) * h;
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double weight = 0.5 * h * wt[i];
       if (x[i] == 0.0) {
@@ -231,6 +224,19 @@ void quadrature_gramian(const Model& model, double tau0, double tauf, double pan
       }
     }
   }
+}
+
+// W(tauf) = int Phi(tauf, s) B B^T Phi(tauf, s)^T ds by composite 20-point Gauss-Legendre.
+template <closed_form_transition Model>
+void quadrature_gramian(const Model& model, double tau0, double tauf, double panels_per_unit,
+                        matrix<Model::state_dim, Model::state_dim>& w) {
+  constexpr int n = Model::state_dim;
+  const int panels = std::max(1, static_cast<int>(std::ceil((tauf - tau0) * panels_per_unit)));
+  w.setZero();
+  gauss_legendre_panels(tau0, tauf, panels, [&](double s, double weight) {
+    const matrix<n, Model::control_dim> g = model.transition(tauf, s) * model.b(s);
+    w.noalias() += weight * g * g.transpose();
+  });
   w = 0.5 * (w + w.transpose());
 }
 
@@ -449,9 +455,11 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
   sol.p_initial = core.phi.transpose() * sol.p_final;
   if (!opt.verify) return finish();
 
-  // Independent propagation of the Hamiltonian system [x; p; j].
+  // Independent propagation of the Hamiltonian system [x; p; j]. The model is captured by value:
+  // the dense trajectory keeps this right-hand side for control(tau), state(tau) after the solve,
+  // when the caller's model (often a temporary) is gone.
   constexpr int dim = 2 * n + 1;
-  auto rhs = [&model](double t, const matrix<dim>& z, matrix<dim>& dz) {
+  auto rhs = [model](double t, const matrix<dim>& z, matrix<dim>& dz) {
     const matrix<n, n> a = model.a(t);
     const matrix<n, m> b = model.b(t);
     const matrix<n> x = z.template head<n>();
