@@ -215,18 +215,31 @@ seed_linear_system seed_equations(const rotating_frame_problem& pb) {
   return sys;
 }
 
+namespace {
+
+// u^0 and u^1 at one basis evaluation: u1 = p2, u2 = p4, u3 = p6 (eq. 3.24), p = p^0 + eps p^1.
+void controls(const seed_basis& z, const Eigen::Matrix<double, 12, 1>& c0,
+              const Eigen::Matrix<double, 12, 1>& c1, matrix<3>& u0, matrix<3>& u1) {
+  const Eigen::Matrix<double, 8, 1> a0 = c0.head<8>(), a1 = c1.head<8>();
+  const Eigen::Matrix<double, 4, 1> b0 = c0.tail<4>(), b1 = c1.tail<4>();
+  u0 << z.in_plane0.row(5).dot(a0), z.in_plane0.row(7).dot(a0), z.out_of_plane0.row(3).dot(b0);
+  u1 << z.in_plane0.row(5).dot(a1) + z.in_plane1.row(5).dot(a0),
+      z.in_plane0.row(7).dot(a1) + z.in_plane1.row(7).dot(a0),
+      z.out_of_plane0.row(3).dot(b1) + z.out_of_plane1.row(3).dot(b0);
+}
+
+}  // namespace
+
 matrix<3> seed_expansion_solution::control0(double tau) const {
-  const seed_basis z = seed_basis_at(tau);
-  // u1 = p2, u2 = p4, u3 = p6 (eq. 3.24).
-  return {z.in_plane0.row(5).dot(c0.head<8>()), z.in_plane0.row(7).dot(c0.head<8>()),
-          z.out_of_plane0.row(3).dot(c0.tail<4>())};
+  matrix<3> u0, u1;
+  controls(seed_basis_at(tau), c0, c1, u0, u1);
+  return u0;
 }
 
 matrix<3> seed_expansion_solution::control1(double tau) const {
-  const seed_basis z = seed_basis_at(tau);
-  return {z.in_plane0.row(5).dot(c1.head<8>()) + z.in_plane1.row(5).dot(c0.head<8>()),
-          z.in_plane0.row(7).dot(c1.head<8>()) + z.in_plane1.row(7).dot(c0.head<8>()),
-          z.out_of_plane0.row(3).dot(c1.tail<4>()) + z.out_of_plane1.row(3).dot(c0.tail<4>())};
+  matrix<3> u0, u1;
+  controls(seed_basis_at(tau), c0, c1, u0, u1);
+  return u1;
 }
 
 matrix<3> seed_expansion_solution::control(double tau) const {
@@ -287,7 +300,8 @@ seed_expansion_solution solve_seed_expansion(const rotating_frame_problem& pb) {
   // Eq. 3.32 by composite 20-point Gauss-Legendre on panels of at most one unit of tau.
   detail::gauss_legendre_panels(pb.tau0, sol.tauf, std::max(1, static_cast<int>(std::ceil(pb.T))),
                                 [&](double tau, double w) {
-                                  const matrix<3> u0 = sol.control0(tau), u1 = sol.control1(tau);
+                                  matrix<3> u0, u1;
+                                  controls(seed_basis_at(tau), sol.c0, sol.c1, u0, u1);
                                   sol.J0_in_plane += 0.5 * w * u0.head<2>().squaredNorm();
                                   sol.J0_out_of_plane += 0.5 * w * u0(2) * u0(2);
                                   sol.J1_in_plane += w * u0.head<2>().dot(u1.head<2>());
