@@ -153,6 +153,7 @@ struct expansion_errors {
   double cost = 0.0;     // |J_exact - (J^0 + eps J^1)| / J_exact
   double control = 0.0;  // max |u_exact - u_seed| / max |u_exact| on a grid
   double j1_fd = 0.0;    // J^1 against the one-sided difference quotient of the exact J
+  double miss = 0.0;     // the first-order state's miss of eqs. 3.41-3.42 at tauf
 };
 
 expansion_errors errors_at(rotating_frame_problem p, double e) {
@@ -161,6 +162,7 @@ expansion_errors errors_at(rotating_frame_problem p, double e) {
   const auto exact = solve_rotating_frame(p);
   expansion_errors r;
   r.cost = std::abs(exact.cost - seed.cost) / exact.cost;
+  r.miss = seed.truncation_miss;
   double umax = 0.0, du = 0.0;
   for (int i = 0; i <= 40; ++i) {
     const double tau = p.tau0 + p.T * i / 40;
@@ -211,6 +213,9 @@ TEST(SeedExpansion, CostAndControlsDifferFromTheExactSolutionAtSecondOrderInEps)
     EXPECT_GT(a.control / b.control, 3.5) << g.name;
     EXPECT_LT(a.control / b.control, 4.5) << g.name;
     EXPECT_LT(b.j1_fd, 1e-4) << g.name;  // the difference quotient's own O(h^2) error
+    // x^0 + eps x^1 meets the target up to the eps^2 Delta-theta^1 d^1 term it drops.
+    EXPECT_GT(a.miss / b.miss, 3.5) << g.name;
+    EXPECT_LT(a.miss / b.miss, 4.5) << g.name;
   }
 }
 
