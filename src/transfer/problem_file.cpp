@@ -1,12 +1,17 @@
 #include "primer/transfer/problem_file.hpp"
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 
 #include "primer/error.hpp"
+#include "primer/transfer/bodies.hpp"
 #include "primer/transfer/closed_forms.hpp"
 #include "primer/transfer/departure.hpp"
+#include "primer/transfer/element_model.hpp"
+#include "primer/transfer/nonlinear.hpp"
+#include "primer/transfer/seed_expansion.hpp"
 
 namespace primer::transfer {
 
@@ -15,8 +20,11 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double pi = 3.141592653589793;
 constexpr const char* context = "power_limited";
-const std::vector<std::string> accepted_keys = {"problem", "model",   "expansion", "T",   "tau0",   "lambda",
-                                                "eps0",    "E",       "omega_f",   "i_f", "Omega_f", "target"};
+const std::vector<std::string> accepted_keys = {
+    "problem", "model",  "expansion",    "T",            "tau0",   "lambda", "eps0",   "E",     "omega_f",
+    "i_f",     "Omega_f", "target",      "initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"};
+const char* seed_units = "tau = n t of the initial orbit (tau = 0 at its perigee); lengths in its semilatus rectum l; "
+                         "u = A / (l n^2); J dimensionless (J_SI = mu^(3/2) a0^(-5/2) J, eq. 3.79)";
 
 // tau0: a finite number, or `optimal`.
 std::optional<double> read_tau0(io::key_reader& keys, const io::json& doc) {
@@ -29,26 +37,46 @@ std::optional<double> read_tau0(io::key_reader& keys, const io::json& doc) {
   return keys.number("tau0", -inf, inf, 0.0);
 }
 
-io::table trajectory(const rotating_frame_solution& s, double tau0, double T) {
+// A key that only some models take: an error naming the key and where it belongs.
+void only_with(const io::key_reader& keys, const std::string& key, bool applies, const std::string& where) {
+  if (keys.has(key) && !applies) throw_input_error(context, key, "absent (it applies to " + where + ")", "a value");
+}
+
+// The sampled linear solution: tau, x1..x6, u1..u3.
+io::table linear_trajectory(const std::function<matrix<6>(double)>& x, const std::function<matrix<3>(double)>& u,
+                            double tau0, double T) {
   io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "x5", "x6", "u1", "u2", "u3"}, {}};
   constexpr int samples = 200;
   for (int k = 0; k <= samples; ++k) {
     const double tau = tau0 + T * k / samples;
-    const matrix<6> x = s.state(tau);
-    const matrix<3> u = s.control(tau);
-    t.rows.push_back({tau, x(0), x(1), x(2), x(3), x(4), x(5), u(0), u(1), u(2)});
+    const matrix<6> s = x(tau);
+    const matrix<3> c = u(tau);
+    t.rows.push_back({tau, s(0), s(1), s(2), s(3), s(4), s(5), c(0), c(1), c(2)});
   }
   return t;
 }
 
-// The seed's closed forms that apply to this case, beside the exact J.
+io::plot linear_plot(const std::string& path_title, const std::string& xl, const std::string& yl) {
+  return {"trajectory",
+          "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n"
+          "set output 'trajectory.png'\nset multiplot layout 2,1\nset grid\n"
+          "set title '" + path_title + "'\nset xlabel '" + xl + "'\nset ylabel '" + yl + "'\n"
+          "plot 'trajectory.csv' skip 1 using 2:4 with lines lw 2 title 'in plane', "
+          "'' skip 1 using 2:6 with lines lw 2 title 'x5 against x1'\n"
+          "set title 'the optimal thrust acceleration'\nset xlabel 'tau'\nset ylabel 'u = A / (l n^2)'\n"
+          "plot 'trajectory.csv' skip 1 using 1:8 with lines lw 2 title 'u1', "
+          "'' skip 1 using 1:9 with lines lw 2 title 'u2', '' skip 1 using 1:10 with lines lw 2 "
+          "title 'u3'\nunset multiplot\n"};
+}
+
+// The seed's closed forms that apply to this case, beside primer's J.
 io::json seed_closed_forms(const rotating_frame_problem& pb) {
   io::json out = io::json::object();
   if (pb.eps == 0.0) {
     out["eq_3_75_in_plane"] = circle_in_plane_cost(pb.lambda, pb.T);
     out["eq_3_56_out_of_plane"] = circle_out_of_plane_cost(pb.alpha, pb.phi1, pb.tau0, pb.T);
   }
-  if (pb.E == 1.0 && (pb.psi == 0.0 || pb.psi == pi)) {
+  if (pb.eps > 0.0 && pb.E == 1.0 && (pb.psi == 0.0 || pb.psi == pi)) {
     const auto rule = pb.psi == 0.0 ? departure_rule_aligned(pb.T) : departure_rule_opposite(pb.T);
     const char* name = pb.psi == 0.0 ? "eq_3_50_tau0" : "eq_3_54_tau0";
     if (rule) {
@@ -63,87 +91,264 @@ io::json seed_closed_forms(const rotating_frame_problem& pb) {
   return out;
 }
 
+// The departure: given, or the global minimum of `cost` over [0, 2 pi) (departure.hpp).
+double departure(const std::optional<double>& tau0, const std::function<double(double)>& cost, io::report& r) {
+  if (tau0) return *tau0;
+  const periodic_minimum m = minimise_periodic(cost, 2.0 * pi);
+  r.fields["departure"] = {{"local_minima", m.local_minima}, {"evaluations", m.evaluations}, {"flat", m.flat}};
+  return m.argument;
+}
+
+bool record(io::report& r, const solve::summary& s, double cost) {
+  r.summary = s;
+  const bool solved = s.status == solve::status::optimal;
+  r.cost = solved ? cost : std::numeric_limits<double>::quiet_NaN();
+  return solved;
+}
+
+io::report rotating_frame_report(rotating_frame_problem pb, const std::optional<double>& tau0, bool seed) {
+  io::report r;
+  r.problem = context;
+  if (seed) {
+    pb.tau0 = departure(tau0, [&](double t) { auto q = pb; q.tau0 = t; return solve_seed_expansion(q).cost; }, r);
+    const seed_expansion_solution s = solve_seed_expansion(pb);
+    if (!record(r, s.summary, s.cost)) return r;
+    const rotating_frame_solution exact = solve_rotating_frame(pb);
+    r.fields["J0"] = s.J0;
+    r.fields["J1"] = s.J1;
+    r.fields["delta_theta"] = s.delta_theta;
+    r.fields["exact_cost"] = exact.cost;  // the same equations solved exactly, at this tau0
+    r.fields["pmp_checks"] = {{"linear_residual", s.linear_residual},
+                              {"condition", s.condition},
+                              {"truncation_miss", s.truncation_miss}};
+    r.tables.push_back(linear_trajectory([&](double t) { return s.state(t); }, [&](double t) { return s.control(t); },
+                                         pb.tau0, pb.T));
+  } else {
+    rotating_frame_solution s;
+    if (tau0) {
+      pb.tau0 = *tau0;
+      s = solve_rotating_frame(pb);
+    } else {
+      const departure_result d = optimal_departure(pb);
+      pb.tau0 = d.tau0;
+      s = d.solution;
+      r.fields["departure"] = {{"local_minima", d.local_minima}, {"evaluations", d.evaluations}, {"flat", d.flat}};
+    }
+    if (!record(r, s.summary, s.cost)) return r;
+    r.fields["delta_theta"] = s.delta_theta;
+    r.fields["cost_in_plane"] = s.cost_in_plane;
+    r.fields["cost_out_of_plane"] = s.cost_out_of_plane;
+    r.fields["pmp_checks"] = {
+        {"terminal_residual", std::hypot(s.in_plane.terminal_residual, s.out_of_plane.terminal_residual)},
+        {"transversality_residual", s.in_plane.transversality_residual},
+        {"cost_residual", std::max(s.in_plane.cost_residual, s.out_of_plane.cost_residual)},
+        {"gramian_condition", std::max(s.in_plane.gramian_condition, s.out_of_plane.gramian_condition)}};
+    r.tables.push_back(linear_trajectory([&](double t) { return s.state(t); }, [&](double t) { return s.control(t); },
+                                         pb.tau0, pb.T));
+  }
+  r.fields["tau0"] = pb.tau0;
+  const io::json forms = seed_closed_forms(pb);
+  if (!forms.empty()) r.fields["seed_closed_forms"] = forms;
+  r.plots.push_back(linear_plot("power-limited transfer: the path relative to O (rotating frame, units of l)",
+                                "x1 (along-track)", "x3 (radial)"));
+  return r;
+}
+
+io::report elements_report(element_problem pb, const std::optional<double>& tau0) {
+  io::report r;
+  r.problem = context;
+  pb.tau0 = departure(tau0, [&](double t) { auto q = pb; q.tau0 = t; return element_cost_closed_form(q); }, r);
+  const element_solution s = solve_elements(pb);
+  r.fields["tau0"] = pb.tau0;
+  if (!record(r, s.summary, s.cost)) return r;
+  r.fields["cost_in_plane"] = s.cost_in_plane;
+  r.fields["cost_out_of_plane"] = s.cost_out_of_plane;
+  r.fields["seed_closed_forms"] = {{"eq_3_74", element_cost_closed_form(pb)}};
+  r.fields["pmp_checks"] = {{"terminal_residual", s.lq.terminal_residual},
+                            {"cost_residual", s.lq.cost_residual},
+                            {"gramian_condition", s.lq.gramian_condition}};
+  const osculating_elements f = s.elements(pb.tau0 + pb.T);
+  r.fields["final_elements"] = {{"a_ratio", f.a_ratio}, {"e", f.e}, {"varpi", f.varpi}, {"i", f.i}, {"Omega", f.Omega}};
+  r.tables.push_back(linear_trajectory([&](double t) { return s.state(t); }, [&](double t) { return s.control(t); },
+                                       pb.tau0, pb.T));
+  r.plots.push_back(linear_plot("power-limited transfer: the element differences (eq. 3.59)", "x1", "x3"));
+  return r;
+}
+
+orbit_elements read_elements(const io::json& doc, const std::string& key) {
+  if (!doc.contains(key) || !doc.at(key).is_object())
+    throw_input_error(context, key, "a mapping {a or p, e, i, Omega, omega}",
+                      doc.contains(key) ? doc.at(key).dump() : std::string("nothing"));
+  io::key_reader k(doc.at(key), context, key);
+  orbit_elements o;
+  o.e = k.number("e", 0.0, 0.999999, 0.0);
+  if (k.has("p") && k.has("a")) throw_input_error(context, key + ".p", "absent when a is given (a or p)", "both");
+  o.a = k.has("p") ? k.number("p", 1e-12, inf) / (1.0 - o.e * o.e) : k.number("a", 1e-12, inf);
+  o.i = k.number("i", 0.0, pi - 1e-9, 0.0);
+  o.raan = k.number("Omega", -inf, inf, 0.0);
+  o.argp = k.number("omega", -inf, inf, 0.0);
+  k.finish({"a", "p", "e", "i", "Omega", "omega"});
+  return o;
+}
+
+io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_target target) {
+  nonlinear_problem pb;
+  pb.target = target;
+  const bool bodies = keys.has("bodies");
+  double a0_si = 0.0;
+  const body_elements* from = nullptr;
+  if (bodies) {
+    keys.ignore("bodies");
+    const io::json& b = doc.at("bodies");
+    if (!b.is_array() || b.size() != 2 || !b[0].is_string() || !b[1].is_string())
+      throw_input_error(context, "bodies", "a list of two body names ([mars, earth])", b.dump());
+    from = &body_by_name(b[0].get<std::string>(), "bodies[0]");
+    const body_elements& to = body_by_name(b[1].get<std::string>(), "bodies[1]");
+    const orbit_elements e0 = from->elements(), e1 = to.elements();
+    a0_si = e0.a;
+    pb.initial_orbit = e0;
+    pb.target_orbit = e1;
+    // Lengths in a0, time tau = n0 t: the field's mu is then 1.
+    pb.initial_orbit.a = 1.0;
+    pb.target_orbit.a = e1.a / e0.a;
+    pb.mu = 1.0;
+    if (keys.has("initial_orbit") || keys.has("target_orbit") || keys.has("mu"))
+      throw_input_error(context, keys.has("mu") ? "mu" : keys.has("initial_orbit") ? "initial_orbit" : "target_orbit",
+                        "absent with bodies (the bodies give the orbits)", "a value");
+  } else {
+    keys.ignore("initial_orbit");
+    keys.ignore("target_orbit");
+    pb.initial_orbit = read_elements(doc, "initial_orbit");
+    pb.target_orbit = read_elements(doc, "target_orbit");
+    pb.mu = keys.number("mu", 1e-300, inf, 1.0);
+  }
+  if (keys.has("T_days")) {
+    if (!bodies) throw_input_error(context, "T_days", "used with bodies only (T is in tau otherwise)", "a value");
+    if (keys.has("T")) throw_input_error(context, "T", "absent when T_days is given", "both");
+    pb.T = days_to_tau(keys.number("T_days", 1e-6, 1e6), *from);
+  } else {
+    pb.T = keys.number("T", 1e-6, 1e4);
+  }
+  if (doc.contains("tau0") && doc.at("tau0").is_string())
+    throw_input_error(context, "tau0", "a number for model nonlinear (no departure search there yet)",
+                      doc.at("tau0").dump());
+  pb.tau0 = keys.number("tau0", -inf, inf, 0.0);
+  only_with(keys, "target_phase", target == transfer_target::rendezvous, "target: rendezvous");
+  pb.target_phase = keys.number("target_phase", -inf, inf, 0.0);
+  keys.finish(accepted_keys);
+  pb.validate();
+
+  const nonlinear_solution s = solve_nonlinear(pb);
+  io::report r;
+  r.problem = context;
+  r.fields["tau0"] = pb.tau0;
+  r.fields["T"] = pb.T;
+  r.fields["linear_cost"] = s.linear_cost;
+  r.fields["stages"] = s.stages;
+  r.fields["units"] = bodies ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
+                               "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"
+                             : "lengths in the initial orbit's a, tau = n0 t from its perigee; J dimensionless";
+  if (!record(r, s.summary, s.cost)) return r;
+  if (bodies) {
+    r.fields["T_days"] = tau_to_days(pb.T, *from);
+    r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, a0_si);
+  }
+  r.fields["delta_theta"] = s.delta_theta;
+  r.fields["arrival_mean_anomaly"] = s.arrival_mean_anomaly;
+  r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
+  if (target == transfer_target::orbit) r.fields["arrival_curvature"] = s.arrival_curvature;
+  r.fields["continued"] = s.continued;
+  r.fields["linear_relative_error"] = s.linear_cost / s.cost - 1.0;
+  r.fields["pmp_checks"] = {{"terminal_residual", s.terminal_residual},
+                            {"transversality_residual", s.transversality_residual},
+                            {"hamiltonian", s.hamiltonian},
+                            {"hamiltonian_drift", s.summary.hamiltonian_drift}};
+  io::table t{"trajectory", {"tau", "x", "y", "z", "vx", "vy", "vz", "ax", "ay", "az"}, {}};
+  constexpr int samples = 400;
+  for (int k = 0; k <= samples; ++k) {
+    const double tau = pb.tau0 + pb.T * k / samples;
+    const vec6 x = s.state(tau);
+    const Eigen::Vector3d a = s.control(tau);
+    t.rows.push_back({tau, x(0), x(1), x(2), x(3), x(4), x(5), a(0), a(1), a(2)});
+  }
+  r.tables.push_back(std::move(t));
+  r.plots.push_back({"trajectory",
+                     "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n"
+                     "set output 'trajectory.png'\nset multiplot layout 2,1\nset grid\n"
+                     "set title 'power-limited transfer, inverse-square field (inertial, units of a0)'\n"
+                     "set size ratio -1\nset xlabel 'x'\nset ylabel 'y'\n"
+                     "plot 'trajectory.csv' skip 1 using 2:3 with lines lw 2 title 'path'\nset size noratio\n"
+                     "set title 'thrust acceleration'\nset xlabel 'tau'\nset ylabel '|a|'\n"
+                     "plot 'trajectory.csv' skip 1 using 1:(sqrt($8**2 + $9**2 + $10**2)) with lines lw 2 notitle\n"
+                     "unset multiplot\n"});
+  return r;
+}
+
 }  // namespace
 
 io::report solve_file(const io::json& doc) {
   io::key_reader keys(doc, context);
   keys.ignore("problem");
-  const std::string model = keys.choice("model", {"rotating_frame"}, "rotating_frame");
-  const std::string expansion = keys.choice("expansion", {"exact"}, "exact");
-  const std::string target = keys.choice("target", {"orbit"}, "orbit");
-  rotating_frame_problem pb;
-  pb.T = keys.number("T", 1e-6, 1e4);
+  const std::string model = keys.choice("model", {"rotating_frame", "elements", "nonlinear"}, "rotating_frame");
+  const bool rotating = model == "rotating_frame";
+  only_with(keys, "expansion", rotating, "model: rotating_frame");
+  const std::string expansion = keys.choice("expansion", {"exact", "seed"}, "exact");
+  const std::string target_name = keys.choice("target", {"orbit", "rendezvous"}, "orbit");
+  const transfer_target target = transfer_target_from_string(target_name);
+  if (target == transfer_target::rendezvous && model != "nonlinear")
+    throw_input_error(context, "target", "'orbit' for the linear models (rendezvous: model nonlinear)", "'rendezvous'");
+
+  if (model == "nonlinear") {
+    for (const char* k : {"lambda", "eps0", "E", "omega_f", "i_f", "Omega_f"})
+      only_with(keys, k, false, "the linear models (model: nonlinear takes initial_orbit and target_orbit, or bodies)");
+    io::report r = nonlinear_report(doc, keys, target);
+    r.fields.update({{"model", model}, {"target", target_name}});
+    return r;
+  }
+  for (const char* k : {"initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"})
+    only_with(keys, k, false, "model: nonlinear");
+  const double T = keys.number("T", 1e-6, 1e4);
   const std::optional<double> tau0 = read_tau0(keys, doc);
-  pb.lambda = keys.number("lambda", -0.999, 10.0, 0.0);
-  pb.eps = keys.number("eps0", 0.0, 0.999, 0.0);
-  pb.E = keys.number("E", 0.0, inf, 1.0);
-  pb.psi = keys.number("omega_f", -inf, inf, 0.0);
-  pb.alpha = keys.number("i_f", -pi, pi, 0.0);
-  pb.phi1 = keys.number("Omega_f", -inf, inf, 0.0);
+  const double lambda = keys.number("lambda", -0.999, 10.0, 0.0);
+  const double eps0 = keys.number("eps0", 0.0, 0.999, 0.0);
+  const double E = keys.number("E", 0.0, inf, 1.0);
+  const double omega_f = keys.number("omega_f", -inf, inf, 0.0);
+  const double i_f = keys.number("i_f", -pi, pi, 0.0);
+  const double Omega_f = keys.number("Omega_f", -inf, inf, 0.0);
   keys.finish(accepted_keys);
-  if (tau0) pb.tau0 = *tau0;
-  pb.validate();  // eps0 E < 1 and the rest, named as the model names them
 
   io::report r;
-  r.problem = context;
-  rotating_frame_solution s;
-  io::json departure = nullptr;
-  if (tau0) {
-    s = solve_rotating_frame(pb);
+  if (rotating) {
+    rotating_frame_problem pb;
+    pb.T = T, pb.lambda = lambda, pb.eps = eps0, pb.E = E, pb.psi = omega_f, pb.alpha = i_f, pb.phi1 = Omega_f;
+    pb.tau0 = tau0.value_or(0.0);
+    pb.validate();
+    r = rotating_frame_report(pb, tau0, expansion == "seed");
   } else {
-    const departure_result d = optimal_departure(pb);
-    pb.tau0 = d.tau0;
-    s = d.solution;
-    departure = {{"local_minima", d.local_minima}, {"evaluations", d.evaluations}, {"flat", d.flat}};
+    element_problem pb;
+    pb.T = T, pb.lambda = lambda, pb.eps0 = eps0, pb.E = E, pb.omega_f = omega_f, pb.i_f = i_f, pb.Omega_f = Omega_f;
+    pb.tau0 = tau0.value_or(0.0);
+    pb.validate();
+    r = elements_report(pb, tau0);
   }
-  r.summary = s.summary;
-  const bool solved = s.summary.status == solve::status::optimal;
-  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
-  if (pb.eps > 0.1)
-    r.warnings.push_back("eps0 = " + format_number(pb.eps) +
+  if (eps0 > 0.1 && rotating)
+    r.warnings.push_back("eps0 = " + format_number(eps0) +
                          ": eqs. 3.11-3.12 are first order in the initial eccentricity; their exact solution "
-                         "is not the exact transfer there");
-  if (std::abs(pb.lambda) > 0.2 || std::abs(pb.alpha) > 0.2)
+                         "is not the exact transfer there (model: nonlinear is)");
+  if (std::abs(lambda) > 0.2 || std::abs(i_f) > 0.2)
     r.warnings.push_back("lambda or i_f above 0.2: the linear theory of neighbouring orbits is a rough guide there");
-  r.fields = {{"model", model},
-              {"expansion", expansion},
-              {"target", target},
-              {"T", pb.T},
-              {"tau0", pb.tau0},
-              {"tau0_given", tau0.has_value()},
-              {"lambda", pb.lambda},
-              {"eps0", pb.eps},
-              {"E", pb.E},
-              {"omega_f", pb.psi},
-              {"i_f", pb.alpha},
-              {"Omega_f", pb.phi1},
-              {"units", "tau = n t of the initial orbit (tau = 0 at its perigee); lengths in its semilatus rectum l; "
-                        "u = A / (l n^2); J dimensionless (J_SI = mu^(3/2) a0^(-5/2) J, eq. 3.79)"}};
-  if (!departure.is_null()) r.fields["departure"] = departure;
-  if (!solved) return r;
-  r.fields["delta_theta"] = s.delta_theta;
-  r.fields["cost_in_plane"] = s.cost_in_plane;
-  r.fields["cost_out_of_plane"] = s.cost_out_of_plane;
-  r.fields["pmp_checks"] = {
-      {"terminal_residual", std::hypot(s.in_plane.terminal_residual, s.out_of_plane.terminal_residual)},
-      {"transversality_residual", s.in_plane.transversality_residual},
-      {"cost_residual", std::max(s.in_plane.cost_residual, s.out_of_plane.cost_residual)},
-      {"gramian_condition", std::max(s.in_plane.gramian_condition, s.out_of_plane.gramian_condition)}};
-  const io::json forms = seed_closed_forms(pb);
-  if (!forms.empty()) r.fields["seed_closed_forms"] = forms;
-  r.tables.push_back(trajectory(s, pb.tau0, pb.T));
-  r.plots.push_back(
-      {"trajectory",
-       "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n"
-       "set output 'trajectory.png'\nset multiplot layout 2,1\nset grid\n"
-       "set title 'power-limited transfer: the path relative to O (rotating frame, units of l)'\n"
-       "set xlabel 'x1 (along-track)'\nset ylabel 'x3 (radial)'\n"
-       "plot 'trajectory.csv' skip 1 using 2:4 with lines lw 2 title 'in plane', "
-       "'' skip 1 using 2:6 with lines lw 2 title 'x5 (out of plane) against x1'\n"
-       "set title 'the optimal thrust acceleration'\nset xlabel 'tau'\nset ylabel 'u = A / (l n^2)'\n"
-       "plot 'trajectory.csv' skip 1 using 1:8 with lines lw 2 title 'u1 (circumferential)', "
-       "'' skip 1 using 1:9 with lines lw 2 title 'u2 (radial)', '' skip 1 using 1:10 with lines lw 2 "
-       "title 'u3 (out of plane)'\nunset multiplot\n"});
+  r.fields.update({{"model", model},
+                   {"expansion", rotating ? expansion : "exact"},
+                   {"target", target_name},
+                   {"T", T},
+                   {"tau0_given", tau0.has_value()},
+                   {"lambda", lambda},
+                   {"eps0", eps0},
+                   {"E", E},
+                   {"omega_f", omega_f},
+                   {"i_f", i_f},
+                   {"Omega_f", Omega_f},
+                   {"units", seed_units}});
   return r;
 }
 

@@ -75,6 +75,40 @@ TEST(CliOrbits, NonCoplanarOptimalDepartureIsThePeriodPiMinimumOfEq356) {
   EXPECT_EQ(j["departure"]["local_minima"], 2);  // period pi: two minima in [0, 2 pi)
 }
 
+// The other models of the family against the same closed form where it applies: the seed's
+// expansion's J0 and the element theory at eps0 = 0 are eq. 3.75; the nonlinear transfer between
+// circles 1 and 1 + lambda tends to it as lambda -> 0 (relative difference O(lambda)).
+TEST(CliOrbits, SeedElementAndNonlinearModelsMeetEq375) {
+  const double T = 4.71238898038469, lambda = 0.01;
+  const std::string base = example("transfer", "circle_to_circle.yaml") + " --set lambda=0.01";
+  const json seed = solve(base + " --set expansion=seed");
+  ASSERT_EQ(seed["status"], "optimal");
+  EXPECT_NEAR(seed["J0"].get<double>() / gobetz(lambda, T), 1.0, 1e-9);
+  EXPECT_NEAR(seed["cost"].get<double>(), seed["J0"].get<double>(), 1e-18);  // eps0 = 0: no J1 term
+  const json el = solve(base + " --set model=elements");
+  ASSERT_EQ(el["status"], "optimal");
+  EXPECT_NEAR(el["cost"].get<double>() / gobetz(lambda, T), 1.0, 1e-9);
+  for (double l : {0.02, 0.01}) {
+    const json nl = solve(example("transfer", "nonlinear_rendezvous.yaml") +
+                          " --set target=orbit --set target_phase=~ --set 'target_orbit={a: " + std::to_string(1 + l) +
+                          "}' --set T=" + std::to_string(T));
+    ASSERT_EQ(nl["status"], "optimal") << nl.dump();
+    // J in units of a0 (= l here): the nonlinear cost over eq. 3.75 within a few lambda of 1.
+    EXPECT_NEAR(nl["cost"].get<double>() / gobetz(l, std::stod(std::to_string(T))), 1.0, 3 * l) << l;
+    EXPECT_LT(nl["pmp_checks"]["transversality_residual"].get<double>(), 1e-9);
+  }
+}
+
+TEST(CliOrbits, MarsEarthIsSolvedWithItsCostInKilowattsPerKilogram) {
+  const json j = solve(example("transfer", "mars_earth_nonlinear.yaml"));
+  ASSERT_EQ(j["status"], "optimal");
+  EXPECT_EQ(j["T_days"].get<double>(), 90.0);
+  // Eq. 3.79 with the IAU Sun and AU and Mars' a = 1.5237 AU, written out here.
+  const double mu = 1.32712440018e20, a0 = 1.5237 * 1.495978707e11;
+  EXPECT_NEAR(j["J_SI"].get<double>(), std::pow(mu, 1.5) * std::pow(a0, -2.5) * j["cost"].get<double>() * 1e-3, 1e-12);
+  EXPECT_LT(j["pmp_checks"]["terminal_residual"].get<double>(), 1e-9);
+}
+
 // The exact optimum is never worse than the seed's departure rule, evaluated by the same model.
 TEST(CliOrbits, AlignedApseLinesOptimumBeatsTheRuleOfEq350) {
   for (const char* name : {"aligned_apse_lines.yaml", "opposite_apse_lines.yaml"}) {
@@ -159,6 +193,21 @@ TEST(CliOrbits, BadInputsNameTheField) {
       {fu + " --set 'initial_state={r: 1, theta: 0, u_r: 0, u_theta: 1}'", "initial_state"},  // with initial_orbit
       {fu + " --set 'target_orbit={apocenter: 1.5, pericenter: .nan}'", "target_orbit.pericenter"},
   };
+  const std::string nl = example("transfer", "mars_earth_nonlinear.yaml");
+  const std::pair<std::string, std::string> model_cases[] = {
+      {nl + " --set lambda=0.1", "lambda"},
+      {nl + " --set bodies=[mars,pluto]", "bodies[1]"},
+      {nl + " --set tau0=optimal", "tau0"},
+      {nl + " --set mu=2", "mu"},
+      {pl + " --set T_days=90", "T_days"},
+      {pl + " --set target=rendezvous", "target"},
+      {pl + " --set model=elements --set expansion=seed", "expansion"},
+      {example("transfer", "nonlinear_rendezvous.yaml") + " --set 'target_orbit={a: 1.2, e: 1.5}'", "target_orbit.e"},
+  };
+  for (const auto& [args, field] : model_cases) {
+    const json j = solve(args, 2);
+    EXPECT_EQ(j.value("field", ""), field) << args << ": " << j.dump();
+  }
   for (const auto& [args, field] : fuel_cases) {
     const json j = solve(args, 2);
     EXPECT_EQ(j.value("field", ""), field) << args << ": " << j.dump();
