@@ -88,15 +88,19 @@ TEST(CliOrbits, SeedElementAndNonlinearModelsMeetEq375) {
   const json el = solve(base + " --set model=elements");
   ASSERT_EQ(el["status"], "optimal");
   EXPECT_NEAR(el["cost"].get<double>() / gobetz(lambda, T), 1.0, 1e-9);
+  std::vector<double> deviation;
   for (double l : {0.02, 0.01}) {
     const json nl = solve(example("transfer", "nonlinear_rendezvous.yaml") +
-                          " --set target=orbit --set target_phase=~ --set 'target_orbit={a: " + std::to_string(1 + l) +
+                          " --set target=orbit --set target_phase=null --set 'target_orbit={a: " + std::to_string(1 + l) +
                           "}' --set T=" + std::to_string(T));
     ASSERT_EQ(nl["status"], "optimal") << nl.dump();
     // J in units of a0 (= l here): the nonlinear cost over eq. 3.75 within a few lambda of 1.
-    EXPECT_NEAR(nl["cost"].get<double>() / gobetz(l, std::stod(std::to_string(T))), 1.0, 3 * l) << l;
+    deviation.push_back(nl["cost"].get<double>() / gobetz(l, std::stod(std::to_string(T))) - 1.0);
+    EXPECT_LT(std::abs(deviation.back()), 3 * l) << l;
     EXPECT_LT(nl["pmp_checks"]["transversality_residual"].get<double>(), 1e-9);
   }
+  ASSERT_EQ(deviation.size(), 2u);
+  EXPECT_NEAR(deviation[0] / deviation[1], 2.0, 0.3);  // first order in lambda (measured -8.9e-3, -4.6e-3)
 }
 
 TEST(CliOrbits, MarsEarthIsSolvedWithItsCostInKilowattsPerKilogram) {
