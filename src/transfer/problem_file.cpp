@@ -1,5 +1,7 @@
 #include "primer/transfer/problem_file.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -23,6 +25,8 @@ constexpr const char* context = "power_limited";
 const std::vector<std::string> accepted_keys = {
     "problem", "model",  "expansion",    "T",            "tau0",   "lambda", "eps0",   "E",     "omega_f",
     "i_f",     "Omega_f", "target",      "initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"};
+// Model nonlinear: the seed's parameters, an alternative to initial_orbit and target_orbit.
+constexpr const char* seed_parameter_keys[] = {"lambda", "eps0", "E", "omega_f", "i_f", "Omega_f"};
 const char* seed_units = "tau = n t of the initial orbit (tau = 0 at its perigee); lengths in its semilatus rectum l; "
                          "u = A / (l n^2); J dimensionless (J_SI = mu^(3/2) a0^(-5/2) J, eq. 3.79)";
 
@@ -191,10 +195,105 @@ orbit_elements read_elements(const io::json& doc, const std::string& key) {
   return o;
 }
 
+// The linear models of the same transfer as a nonlinear problem, in their own parameters
+// (conversions derived in docs/ACCURACY.md). Angles are measured in the initial orbit's plane from
+// its perigee P0, in the direction of motion; the relative inclination and node are those of the
+// target plane seen from the initial one (z = h0).
+struct linear_parameters {
+  bool representable = true;  // false: a target eccentricity from a circle (E = e_f / e0 undefined)
+  double p_ratio = 0.0;       // rotating frame: l_f / l - 1 (semilatus recta)
+  double a_ratio = 0.0;       // elements: a_f / a0 - 1
+  double eps0 = 0.0, E = 1.0;
+  double alpha = 0.0, phi1 = 0.0, psi = 0.0;            // rotating frame (rotating_frame.hpp)
+  double i_f = 0.0, Omega_f = 0.0, omega_f = 0.0;       // elements (element_model.hpp)
+};
+
+// Columns P (perigee), Q, W (angular momentum) of the perifocal frame (orbit/elements.hpp angles).
+Eigen::Matrix3d perifocal(const orbit_elements& o) {
+  using Eigen::AngleAxisd;
+  using Eigen::Vector3d;
+  return (AngleAxisd(o.raan, Vector3d::UnitZ()) * AngleAxisd(o.i, Vector3d::UnitX()) *
+          AngleAxisd(o.argp, Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+linear_parameters linear_parameters_of(const orbit_elements& from, const orbit_elements& to) {
+  linear_parameters q;
+  q.eps0 = from.e;
+  q.a_ratio = to.a / from.a - 1.0;
+  q.p_ratio = to.a * (1.0 - to.e * to.e) / (from.a * (1.0 - from.e * from.e)) - 1.0;
+  if (from.e > 0.0)
+    q.E = to.e / from.e;
+  else
+    q.representable = to.e == 0.0;  // eps E = e_f: no E when e0 = 0 < e_f
+  const Eigen::Matrix3d f0 = perifocal(from), f1 = perifocal(to);
+  const Eigen::Vector3d P0 = f0.col(0), Q0 = f0.col(1), W0 = f0.col(2), Pf = f1.col(0), Wf = f1.col(2);
+  const Eigen::Vector3d n = W0.cross(Wf);
+  // The target's ascending node on the initial plane (it crosses to the +h0 side there); any
+  // direction in the plane when coplanar to rounding (the angles below then depend only on Pf).
+  const bool coplanar = n.norm() < 1e-12;
+  const Eigen::Vector3d N = coplanar ? P0 : Eigen::Vector3d(n.normalized());
+  q.i_f = coplanar ? 0.0 : std::atan2(n.norm(), W0.dot(Wf));
+  q.Omega_f = std::atan2(N.dot(Q0), N.dot(P0));
+  const double omega_rel = std::atan2(N.cross(Pf).dot(Wf), N.dot(Pf));  // node to target perigee
+  // Element model: varpi_f = Omega_f + omega (eq. 3.59's x3, x4 and x5, x6).
+  q.omega_f = q.Omega_f + omega_rel;
+  // Rotating frame: alpha > 0 when the vehicle, past the line at phi1, is on the +k = -h0 side
+  // (rotating_frame.hpp): the line is the target's descending node, phi1 = Omega_f + pi, and
+  // phi2 (its true anomaly on the target) = pi - omega_rel, so psi = phi1 - phi2 = varpi_f.
+  q.alpha = q.i_f;
+  q.phi1 = q.Omega_f + pi;
+  q.psi = q.omega_f;
+  return q;
+}
+
+// `linear_models`: each linear theory's J for the transfer of pb, in the nonlinear J's units
+// (lengths a0: the rotating frame's J, in units of l = a0 (1 - e0^2), times (1 - e0^2)^2), and
+// J_linear / J_nonlinear - 1 when the nonlinear J is known.
+io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, double cost) {
+  const linear_parameters q = linear_parameters_of(pb.initial_orbit, pb.target_orbit);
+  const double l_over_a0 = 1.0 - q.eps0 * q.eps0;
+  auto entry = [&](std::optional<double> J) {
+    io::json e = {{"cost", nullptr}, {"relative_error", nullptr}};
+    if (J && std::isfinite(*J)) {
+      e["cost"] = *J;
+      if (std::isfinite(cost) && cost > 0.0) e["relative_error"] = *J / cost - 1.0;
+    }
+    return e;
+  };
+  io::json out = io::json::object();
+  out["tschauner_hempel"] = entry(linear_cost);
+  std::optional<double> rf_exact, rf_seed, el;
+  if (q.representable) {
+    rotating_frame_problem rf;
+    rf.eps = q.eps0, rf.lambda = q.p_ratio, rf.E = q.E, rf.psi = q.psi, rf.alpha = q.alpha, rf.phi1 = q.phi1;
+    rf.T = pb.T, rf.tau0 = pb.tau0;
+    const rotating_frame_solution x = solve_rotating_frame(rf);
+    if (x.summary.status == solve::status::optimal) rf_exact = x.cost * l_over_a0 * l_over_a0;
+    const seed_expansion_solution s = solve_seed_expansion(rf);
+    if (s.summary.status == solve::status::optimal) rf_seed = s.cost * l_over_a0 * l_over_a0;
+    element_problem ep;
+    ep.lambda = q.a_ratio, ep.eps0 = q.eps0, ep.E = q.E, ep.omega_f = q.omega_f, ep.i_f = q.i_f;
+    ep.Omega_f = q.Omega_f, ep.T = pb.T, ep.tau0 = pb.tau0;
+    const element_solution y = solve_elements(ep);
+    if (y.summary.status == solve::status::optimal) el = y.cost;  // u = A / (a0 n^2) already
+  }
+  out["rotating_frame_exact"] = entry(rf_exact);
+  out["rotating_frame_seed"] = entry(rf_seed);
+  out["elements"] = entry(el);
+  if (!q.representable) out["note"] = "rotating frame and elements: no eccentricity ratio E for a circle to an ellipse";
+  return out;
+}
+
 io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_target target) {
   nonlinear_problem pb;
   pb.target = target;
   const bool bodies = keys.has("bodies");
+  bool seed_keys = false;
+  for (const char* k : seed_parameter_keys) {
+    if (keys.has(k)) seed_keys = true;
+    only_with(keys, k, !bodies, "model nonlinear without bodies (the bodies give the orbits)");
+  }
   double a0_si = 0.0;
   const body_elements* from = nullptr;
   if (bodies) {
@@ -215,6 +314,22 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
     if (keys.has("initial_orbit") || keys.has("target_orbit") || keys.has("mu"))
       throw_input_error(context, keys.has("mu") ? "mu" : keys.has("initial_orbit") ? "initial_orbit" : "target_orbit",
                         "absent with bodies (the bodies give the orbits)", "a value");
+  } else if (seed_keys) {
+    // The seed's parameters (element model's meaning, element_model.hpp): a0 = 1, mu = 1, the
+    // initial perigee on +x; target a = 1 + lambda, e = eps0 E, varpi = omega_f, i_f, Omega_f.
+    for (const char* k : {"initial_orbit", "target_orbit", "mu"})
+      only_with(keys, k, false, "orbits given by elements (not with lambda, eps0, E, omega_f, i_f, Omega_f)");
+    const double lambda = keys.number("lambda", -0.999, 10.0, 0.0);
+    const double eps0 = keys.number("eps0", 0.0, 0.999, 0.0);
+    const double E = keys.number("E", 0.0, inf, 1.0);
+    if (eps0 * E >= 1.0)
+      throw_input_error(context, "E", ">= 0 with eps0 * E < 1 (eps0 = " + format_number(eps0) + ")", E);
+    const double omega_f = keys.number("omega_f", -inf, inf, 0.0);
+    const double i_f = keys.number("i_f", 0.0, pi - 1e-9, 0.0);
+    const double Omega_f = keys.number("Omega_f", -inf, inf, 0.0);
+    pb.initial_orbit = orbit_elements{1.0, eps0, 0.0, 0.0, 0.0};
+    pb.target_orbit = orbit_elements{1.0 + lambda, eps0 * E, i_f, Omega_f, omega_f - Omega_f};
+    pb.mu = 1.0;
   } else {
     keys.ignore("initial_orbit");
     keys.ignore("target_orbit");
@@ -244,6 +359,8 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
   r.fields["tau0"] = pb.tau0;
   r.fields["T"] = pb.T;
   r.fields["linear_cost"] = s.linear_cost;
+  r.fields["linear_models"] = linear_models_of(
+      pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN());
   r.fields["stages"] = s.stages;
   r.fields["units"] = bodies ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
                                "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"
@@ -299,8 +416,6 @@ io::report solve_file(const io::json& doc) {
     throw_input_error(context, "target", "'orbit' for the linear models (rendezvous: model nonlinear)", "'rendezvous'");
 
   if (model == "nonlinear") {
-    for (const char* k : {"lambda", "eps0", "E", "omega_f", "i_f", "Omega_f"})
-      only_with(keys, k, false, "the linear models (model: nonlinear takes initial_orbit and target_orbit, or bodies)");
     io::report r = nonlinear_report(doc, keys, target);
     r.fields.update({{"model", model}, {"target", target_name}});
     return r;

@@ -264,4 +264,146 @@ TEST(CliOrbits, OutWritesTablesAndFigures) {
   fs::remove_all(dir);
 }
 
+// ---- Accuracy study (docs/ACCURACY.md): the linear models' J beside the nonlinear J ----
+
+std::string study() { return std::string(PRIMER_SOURCE_DIR) + "/docs/accuracy/study.yaml"; }
+
+// Eq. 3.56 (J3^0): circles inclined by alpha, line of intersection at phi1.
+double eq_3_56(double alpha, double phi1, double tau0, double T) {
+  return alpha * alpha * (T - std::sin(T) * std::cos(2 * (phi1 - tau0) - T)) / (T * T - std::sin(T) * std::sin(T));
+}
+
+double model_cost(const json& j, const char* model) { return j["linear_models"][model]["cost"].get<double>(); }
+double model_error(const json& j, const char* model) {
+  return j["linear_models"][model]["relative_error"].get<double>();
+}
+
+// From a circle (e0 = 0, l = a0, the p and a ratios equal): the rotating frame (exact and the
+// seed's expansion) and the element model are eq. 3.75 exactly, for the nonlinear problem's
+// transfer; their relative error against the nonlinear J and the Tschauner-Hempel start's fall
+// like lambda (halve with lambda).
+TEST(CliOrbits, LinearModelsOfANonlinearTransferFromACircleAreEq375AndConvergeLikeLambda) {
+  const double T = 4.71238898038469;
+  std::vector<double> model_dev, th_dev;
+  for (double l : {0.002, 0.001}) {
+    const json j = solve(study() + " --set eps0=0 --set T=4.71238898038469 --set lambda=" + std::to_string(l));
+    ASSERT_EQ(j["status"], "optimal") << j.dump();
+    const double ref = gobetz(l, T);
+    for (const char* m : {"rotating_frame_exact", "rotating_frame_seed", "elements"}) {
+      EXPECT_NEAR(model_cost(j, m) / ref, 1.0, 1e-9) << m << " " << l;
+      EXPECT_NEAR(model_error(j, m), ref / j["cost"].get<double>() - 1.0, 1e-9) << m;
+    }
+    EXPECT_DOUBLE_EQ(model_cost(j, "tschauner_hempel"), j["linear_cost"].get<double>());
+    model_dev.push_back(model_error(j, "elements"));
+    th_dev.push_back(model_error(j, "tschauner_hempel"));
+    EXPECT_LT(std::abs(model_dev.back()), l) << l;  // measured 4.8e-4 at lambda = 0.001
+  }
+  EXPECT_NEAR(model_dev[0] / model_dev[1], 2.0, 0.1);
+  EXPECT_NEAR(th_dev[0] / th_dev[1], 2.0, 0.2);
+}
+
+// Non-coplanar from a circle: in-plane eq. 3.75 plus out-of-plane eq. 3.56 with alpha = the
+// relative inclination and phi1 its node, for the seed keys and for the same orbits by elements.
+TEST(CliOrbits, LinearModelsOfANonCoplanarTransferAreEq375PlusEq356) {
+  const double T = 4.71238898038469, l = 0.002, i = 0.002, node = 0.7, tau0 = 0.3;
+  const double ref = gobetz(l, T) + eq_3_56(i, node, tau0, T);
+  const json by_keys = solve(study() + " --set eps0=0 --set T=4.71238898038469 --set tau0=0.3 --set lambda=0.002"
+                                       " --set i_f=0.002 --set Omega_f=0.7");
+  const json by_orbits = solve(example("transfer", "nonlinear_rendezvous.yaml") +
+                               " --set target=orbit --set target_phase=null --set T=4.71238898038469 --set tau0=0.3"
+                               " --set 'target_orbit={a: 1.002, i: 0.002, Omega: 0.7}'");
+  for (const json* j : {&by_keys, &by_orbits}) {
+    ASSERT_EQ((*j)["status"], "optimal") << j->dump();
+    for (const char* m : {"rotating_frame_exact", "rotating_frame_seed", "elements"})
+      EXPECT_NEAR(model_cost(*j, m) / ref, 1.0, 1e-9) << m;
+    EXPECT_LT(std::abs(model_error(*j, "elements")), 5e-3);  // measured 2.3e-3
+  }
+  EXPECT_NEAR(by_keys["cost"].get<double>() / by_orbits["cost"].get<double>(), 1.0, 1e-8);
+}
+
+// The conversion measures every angle from the initial perigee in the initial plane: the same
+// transfer with both orbits turned together in space (a0 = 2, mu = 3, inclined, node and perigee
+// moved) gives the seed keys' J for every model, and the nonlinear J (units a0, tau = n0 t).
+TEST(CliOrbits, LinearModelsDoNotDependOnWhereTheTransferLiesInSpace) {
+  const json keys = solve(study() + " --set T=4.71238898038469 --set tau0=0.3 --set lambda=0.002 --set eps0=0.1"
+                                    " --set omega_f=0.3");
+  const json orbits = solve(example("transfer", "nonlinear_rendezvous.yaml") +
+                            " --set target=orbit --set target_phase=null --set T=4.71238898038469 --set tau0=0.3"
+                            " --set mu=3 --set 'initial_orbit={a: 2, e: 0.1, i: 0.4, Omega: 0.5, omega: 0.2}'"
+                            " --set 'target_orbit={a: 2.004, e: 0.1, i: 0.4, Omega: 0.5, omega: 0.5}'");
+  ASSERT_EQ(keys["status"], "optimal");
+  ASSERT_EQ(orbits["status"], "optimal");
+  EXPECT_NEAR(keys["cost"].get<double>() / orbits["cost"].get<double>(), 1.0, 1e-8);
+  for (const char* m : {"tschauner_hempel", "rotating_frame_exact", "rotating_frame_seed", "elements"})
+    EXPECT_NEAR(model_cost(keys, m) / model_cost(orbits, m), 1.0, 1e-8) << m;
+}
+
+// The rotating frame's J is in units of l = a0 (1 - e0^2) and its lambda is the semilatus-rectum
+// ratio: with aligned apse lines and e_f = e0 the transfer is the rotating-frame file's with
+// lambda_p = lambda, and the reported J is that file's J times (1 - e0^2)^2.
+TEST(CliOrbits, RotatingFrameJIsConvertedFromUnitsOfTheSemilatusRectum) {
+  const double e = 0.2;
+  const json nl = solve(study() + " --set T=2 --set tau0=0.5 --set lambda=0.01 --set eps0=0.2");
+  ASSERT_EQ(nl["status"], "optimal");
+  for (const char* ex : {"exact", "seed"}) {
+    const json rf = solve(example("transfer", "circle_to_circle.yaml") + " --set T=2 --set tau0=0.5 --set lambda=0.01"
+                          " --set eps0=0.2 --set expansion=" + ex);
+    ASSERT_EQ(rf["status"], "optimal");
+    EXPECT_NEAR(model_cost(nl, ex == std::string("exact") ? "rotating_frame_exact" : "rotating_frame_seed") /
+                    (rf["cost"].get<double>() * (1 - e * e) * (1 - e * e)),
+                1.0, 1e-12) << ex;
+  }
+  // e_f = 0 from e0 = 0.2: lambda_p = (1 + lambda) / (1 - e0^2) - 1 and E = 0.
+  const json circ = solve(study() + " --set T=2 --set tau0=0.5 --set lambda=0.01 --set eps0=0.2 --set E=0");
+  const json rf = solve(example("transfer", "circle_to_circle.yaml") + " --set T=2 --set tau0=0.5 --set eps0=0.2"
+                        " --set E=0 --set lambda=" + std::to_string(1.01 / (1 - e * e) - 1));
+  ASSERT_EQ(circ["status"], "optimal");
+  EXPECT_NEAR(model_cost(circ, "rotating_frame_exact") / (rf["cost"].get<double>() * (1 - e * e) * (1 - e * e)), 1.0,
+              1e-5);  // lambda_p printed with 6 decimals
+}
+
+// The angles, for orbits given by elements: initial perigee at 0.2 from +x in the reference plane,
+// target inclined by 0.01 with its node at 0.7 and its perigee 0.1 past the node. From the
+// initial perigee: the element model's Omega_f = 0.5, omega_f = varpi_f = 0.5 + 0.1; the rotating
+// frame's psi = 0.6, alpha = 0.01 and phi1 = 0.5 + pi (the target's descending node, where it
+// crosses to the +k = -h side). Each linear model's file with those keys gives the same J.
+TEST(CliOrbits, ConvertedAnglesAreTheLinearModelFilesKeys) {
+  const std::string common = " --set T=2.5 --set tau0=0.3 --set eps0=0.1 --set lambda=0.004";
+  const json nl = solve(example("transfer", "nonlinear_rendezvous.yaml") +
+                        " --set target=orbit --set target_phase=null --set T=2.5 --set tau0=0.3"
+                        " --set 'initial_orbit={a: 1, e: 0.1, omega: 0.2}'"
+                        " --set 'target_orbit={a: 1.004, e: 0.1, i: 0.01, Omega: 0.7, omega: 0.1}'");
+  ASSERT_EQ(nl["status"], "optimal") << nl.dump();
+  const std::string file = example("transfer", "circle_to_circle.yaml") + common;
+  const json el = solve(file + " --set model=elements --set omega_f=0.6 --set i_f=0.01 --set Omega_f=0.5");
+  const json rf = solve(file + " --set omega_f=0.6 --set i_f=0.01 --set Omega_f=" + std::to_string(0.5 + pi));
+  const json sd = solve(file + " --set expansion=seed --set omega_f=0.6 --set i_f=0.01 --set Omega_f=" +
+                        std::to_string(0.5 + pi));
+  const double q2 = (1 - 0.01) * (1 - 0.01);  // (1 - e0^2)^2
+  EXPECT_NEAR(model_cost(nl, "elements") / el["cost"].get<double>(), 1.0, 1e-9);
+  EXPECT_NEAR(model_cost(nl, "rotating_frame_exact") / (rf["cost"].get<double>() * q2), 1.0, 1e-6);  // phi1 to 6 decimals
+  EXPECT_NEAR(model_cost(nl, "rotating_frame_seed") / (sd["cost"].get<double>() * q2), 1.0, 1e-6);
+}
+
+TEST(CliOrbits, SeedKeysOfModelNonlinearAreCheckedAndExclusive) {
+  const std::pair<std::string, std::string> cases[] = {
+      {study() + " --set 'initial_orbit={a: 1}'", "initial_orbit"},
+      {study() + " --set mu=2", "mu"},
+      {study() + " --set eps0=0.5 --set E=2", "E"},
+      {study() + " --set lambda=-1", "lambda"},
+      {study() + " --set i_f=-0.1", "i_f"},
+      {example("transfer", "mars_earth_nonlinear.yaml") + " --set eps0=0.1", "eps0"},
+  };
+  for (const auto& [args, field] : cases) {
+    const json j = solve(args, 2);
+    EXPECT_EQ(j.value("field", ""), field) << args << ": " << j.dump();
+  }
+  // A circle to an ellipse: no eccentricity ratio, so no rotating-frame or element J.
+  const json j = solve(example("transfer", "nonlinear_rendezvous.yaml") + " --set target=orbit --set target_phase=null");
+  ASSERT_EQ(j["status"], "optimal");
+  EXPECT_TRUE(j["linear_models"]["elements"]["cost"].is_null());
+  EXPECT_TRUE(j["linear_models"]["rotating_frame_exact"]["relative_error"].is_null());
+  EXPECT_FALSE(j["linear_models"]["tschauner_hempel"]["cost"].is_null());
+}
+
 }  // namespace
