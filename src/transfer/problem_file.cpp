@@ -204,8 +204,8 @@ struct linear_parameters {
   double p_ratio = 0.0;       // rotating frame: l_f / l - 1 (semilatus recta)
   double a_ratio = 0.0;       // elements: a_f / a0 - 1
   double eps0 = 0.0, E = 1.0;
-  double alpha = 0.0, phi1 = 0.0, psi = 0.0;            // rotating frame (rotating_frame.hpp)
-  double i_f = 0.0, Omega_f = 0.0, omega_f = 0.0;       // elements (element_model.hpp)
+  double alpha = 0.0, phi1 = 0.0, psi = 0.0;       // rotating frame (rotating_frame.hpp)
+  double i_f = 0.0, Omega_f = 0.0, omega_f = 0.0;  // elements (element_model.hpp)
 };
 
 // Columns P (perigee), Q, W (angular momentum) of the perifocal frame (orbit/elements.hpp angles).
