@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -164,6 +165,47 @@ TEST(CliOrbits, CircleToCircleFuelIsThrustCoastThrustAboveHohmann) {
   ASSERT_EQ(fixed["status"], "optimal");
   EXPECT_NEAR(fixed["duration"].get<double>(), 0.95 * j["duration"].get<double>(), 1e-6);
   EXPECT_GT(fixed["delta_v"].get<double>(), dv);
+}
+
+// The high-thrust limit through the command line, as docs/PROBLEM_FILES.md shows it: a 1-D map
+// over the thrust a; delta-v falls towards Hohmann's (vis-viva, written out here), never below.
+TEST(CliOrbits, HighThrustLimitIsAMapOverTheThrust) {
+  const fs::path dir = fs::temp_directory_path() / "primer_cli_orbits_high_thrust";
+  fs::remove_all(dir);
+  const auto r = run_cli("map " + example("thrust", "circle_to_circle_fuel.yaml") + " --grid a=0.1:1:3 --json --out " +
+                         dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(json::parse(r.out)["status_counts"]["optimal"], 3);
+  std::ifstream csv(dir / "map.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> header;
+  for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+    b = line.find(',', a);
+    if (b == std::string::npos) b = line.size();
+    header.push_back(line.substr(a, b - a));
+  }
+  const auto column = std::find(header.begin(), header.end(), "delta_v") - header.begin();
+  ASSERT_LT(column, static_cast<long>(header.size()));
+  std::vector<double> dv;
+  while (std::getline(csv, line)) {
+    // Cells split at the commas outside quotes (text fields such as the message are quoted).
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      else if (ch == ',' && !quoted) cells.emplace_back();
+      else cells.back() += ch;
+    }
+    dv.push_back(std::stod(cells.at(column)));
+  }
+  ASSERT_EQ(dv.size(), 3u);
+  const double h = hohmann(1.0, 1.5);
+  EXPECT_GT(dv[0], dv[1]);
+  EXPECT_GT(dv[1], dv[2]);
+  EXPECT_GT(dv[2], h);
+  EXPECT_LT(dv[2] - h, 1e-5);  // a = 1: measured 1.1e-6
+  fs::remove_all(dir);
 }
 
 // Every key of a bad input is named, with exit code 2 and a JSON error.
