@@ -107,7 +107,9 @@ TEST(PsiState, FlowCommutesWithTheCanonicalMapAcrossSwitches) {
   o.ode.rtol = o.ode.atol = 1e-14;
   o.max_step_fraction = 1.0 / 64;
   int switched = 0;
-  for (int k = 0; k < primer::test::trials(12, 4); ++k) {
+  // All 12 trials even in a scaled (sanitizer) run: the first four of this seed have no switch,
+  // and the test is about the switches.
+  for (int k = 0; k < 12; ++k) {
     polar_point p = random_polar(rng);
     const vec10 zp = stack(p.x, p.lambda);
     const int mode = ps.mode_at(0.0, zp);
