@@ -36,8 +36,8 @@ test: build
 
 # The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a twentieth of the
 # randomised trials (PRIMER_TEST_SCALE). Built at -O0 without debug information: with -g the
-# template-heavy sources take 4 times longer to compile. It takes longer than the Release suite
-# (measured 17 min for both from a clean clone), so CI runs it after `make test`.
+# template-heavy sources take 4 times longer to compile. It takes much longer than the Release
+# suite (its tests alone 27 min on 2 cores, session 5), so CI runs it after `make test`.
 test-sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON $(LAUNCHER)
 	cmake --build build-asan -j$(JOBS)
