@@ -18,23 +18,37 @@ const char* to_string(nonlinear_status s) {
 
 namespace {
 
-// Adapts a residual_function to the functor interface of Eigen's HybridNonLinearSolver.
+// Adapts a residual_function to the functor interface of Eigen's HybridNonLinearSolver. The
+// Jacobian is evaluated by f only at a new point: after a rejected trial step the solver asks again
+// at the same y (see solve_nonlinear), and gets the stored copy (Eigen overwrites its own with Q).
 struct functor {
   const residual_function& f;
   bool failed = false;
+  int jacobians = 0;       // evaluations of the Jacobian by f
+  double last_norm = 0.0;  // |F| at the last evaluation (the last trial point)
+  Eigen::VectorXd jacobian_at{};
+  Eigen::MatrixXd jacobian{};
   int operator()(const Eigen::VectorXd& y, Eigen::VectorXd& fvec) {
-    if (!f(y, fvec, nullptr) || !fvec.allFinite()) {
+    if (!f(y, fvec, nullptr) || fvec.size() != y.size() || !fvec.allFinite()) {
       failed = true;
       return -1;
     }
+    last_norm = fvec.norm();
     return 0;
   }
   int df(const Eigen::VectorXd& y, Eigen::MatrixXd& fjac) {
-    Eigen::VectorXd fvec(y.size());
-    if (!f(y, fvec, &fjac) || !fjac.allFinite()) {
-      failed = true;
-      return -1;
+    if (jacobians == 0 || jacobian_at != y) {
+      Eigen::VectorXd fvec(y.size());
+      jacobian.setZero(y.size(), y.size());
+      ++jacobians;
+      if (!f(y, fvec, &jacobian) || jacobian.rows() != y.size() || jacobian.cols() != y.size() ||
+          !jacobian.allFinite()) {
+        failed = true;
+        return -1;
+      }
+      jacobian_at = y;
     }
+    fjac = jacobian;
     return 0;
   }
 };
@@ -61,24 +75,38 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
   functor fn{f};
   Eigen::HybridNonLinearSolver<functor> solver(fn);
   solver.parameters.factor = opt.step_bound;
-  solver.parameters.maxfev = 20 * opt.max_iterations;
   solver.parameters.xtol = 1e-15;
   Eigen::VectorXd y = y0;
   using namespace Eigen::HybridNonLinearSolverSpace;
   Status st = solver.solveInit(y);
   Eigen::VectorXd best = y0;
   double best_norm = res.residual_norm;
-  while (st == Running || st == RelativeErrorTooSmall) {
+  // One trial step per solveOneStep: maxfev is set to stop it right after its trial evaluation,
+  // when x, |F| and the trust radius are updated but before the Broyden rank-1 update of Q and R.
+  // That update is wrong in Eigen 3.4 (r1updt.h: where a spike element w[j] is exactly zero it
+  // sets v_givens[j] to the identity instead of w_givens[j], so r1mpyq then applies
+  // w_givens[j] as left uninitialised by JacobiRotation's default constructor to Q and Q^T F).
+  // Exact zeros arise whenever the system decouples, e.g. the out-of-plane part of a coplanar
+  // transfer; valgrind showed the next dogleg step reading that memory (tests/solve/
+  // test_nonlinear.cpp, DecoupledSystem...). Each step therefore uses the exact Jacobian at
+  // the current point: a dogleg trust-region Newton iteration.
+  // No progress, as in MINPACK's hybrj (nslow2 == 5 Jacobians without a 10 % reduction of |F|^2,
+  // up to two trials each): 10 consecutive trial steps without that reduction.
+  int slow = 0;
+  while (st == Running || st == RelativeErrorTooSmall || st == TooManyFunctionEvaluation) {
+    const double before = solver.fnorm;
+    solver.parameters.maxfev = solver.nfev + 1;
     st = solver.solveOneStep(y);
     if (fn.failed) break;
     if (solver.fnorm < best_norm) {
       best_norm = solver.fnorm;
       best = y;
     }
-    if (solver.fnorm <= opt.tolerance || st != Running) break;
-    if (solver.njev >= opt.max_iterations) break;
+    if (solver.fnorm <= opt.tolerance || fn.jacobians >= opt.max_iterations) break;
+    slow = fn.last_norm < before && 1.0 - std::pow(fn.last_norm / before, 2) >= 0.1 ? 0 : slow + 1;
+    if (slow >= 10 || solver.nfev >= 20 * opt.max_iterations) break;
   }
-  res.iterations = static_cast<int>(solver.njev);
+  res.iterations = fn.jacobians;
   res.evaluations += static_cast<int>(solver.nfev);
   res.y = best;
   if (!f(best, res.residual, nullptr)) res.residual.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -87,7 +115,7 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
     res.status = nonlinear_status::converged;
   else if (fn.failed)
     res.status = nonlinear_status::evaluation_failed;
-  else if (solver.njev >= opt.max_iterations)
+  else if (fn.jacobians >= opt.max_iterations)
     res.status = nonlinear_status::max_iterations;
   else
     res.status = nonlinear_status::no_progress;

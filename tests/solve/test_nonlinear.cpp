@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <memory>
+#include <vector>
+
 #include "support/tolerance.hpp"
 
 namespace {
@@ -56,6 +60,69 @@ TEST(Nonlinear, ReportsEvaluationFailure) {
   };
   const auto r = solve::solve_nonlinear(f, Eigen::VectorXd::Constant(1, 0.7));
   EXPECT_EQ(r.status, solve::nonlinear_status::evaluation_failed);
+}
+
+// A decoupled system whose first equation is already met at the start, as the out-of-plane part of
+// a coplanar transfer is: F = (y0 + y0^3 / 10, atan(y1) - 1.2), root (0, tan 1.2). The y0 parts
+// of every step and residual are exactly zero, which made Eigen 3.4's Broyden update (r1updt)
+// leave a Givens rotation uninitialised; the result then depended on what the heap held
+// (valgrind: "depends on uninitialised value(s)" in dogleg.h, created in HybridNonLinearSolver.h
+// by std::vector<JacobiRotation>). The heap is filled with three patterns first; each run must
+// converge to the closed-form root.
+bool decoupled(const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+  F.resize(2);
+  F(0) = y(0) + 0.1 * y(0) * y(0) * y(0);
+  F(1) = std::atan(y(1)) - 1.2;
+  if (J) {
+    J->setZero(2, 2);
+    (*J)(0, 0) = 1.0 + 0.3 * y(0) * y(0);
+    (*J)(1, 1) = 1.0 / (1.0 + y(1) * y(1));
+  }
+  return true;
+}
+
+// Leaves freed blocks of the size of small solver work arrays holding `byte`.
+void dirty_heap(unsigned char byte) {
+  std::vector<std::unique_ptr<unsigned char[]>> blocks;
+  for (int i = 0; i < 64; ++i) {
+    blocks.emplace_back(new unsigned char[32]);
+    volatile unsigned char* p = blocks.back().get();
+    for (int k = 0; k < 32; ++k) p[k] = byte;
+  }
+}
+
+TEST(Nonlinear, DecoupledSystemWithAnEquationMetAtTheStartConvergesWhateverTheHeapHolds) {
+  for (const unsigned char byte : {0x00, 0x3f, 0xff}) {
+    dirty_heap(byte);
+    const auto r = solve::solve_nonlinear(decoupled, Eigen::Vector2d(0.0, 0.0));
+    ASSERT_EQ(r.status, solve::nonlinear_status::converged) << solve::to_string(r.status) << " heap byte " << int(byte);
+    EXPECT_EQ(r.y(0), 0.0);
+    EXPECT_TRUE(near(r.y(1), std::tan(1.2), 1e-10)) << r.y(1);
+    EXPECT_LE(r.residual_norm, 1e-11);
+  }
+}
+
+TEST(Nonlinear, JacobianArrivesAsAZeroMatrixSoOnlyNonzeroEntriesNeedBeWritten) {
+  // The same system, writing only the diagonal (the documented contract of residual_function).
+  auto f = [](const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* J) {
+    F.resize(2);
+    F(0) = y(0) + 0.1 * y(0) * y(0) * y(0) - 0.5;
+    F(1) = std::atan(y(1)) - 1.2;
+    if (J) {
+      EXPECT_EQ(J->rows(), 2);
+      EXPECT_EQ(J->cols(), 2);
+      EXPECT_TRUE(J->isZero(0.0));
+      (*J)(0, 0) = 1.0 + 0.3 * y(0) * y(0);
+      (*J)(1, 1) = 1.0 / (1.0 + y(1) * y(1));
+    }
+    return true;
+  };
+  const auto r = solve::solve_nonlinear(f, Eigen::Vector2d(1.0, 1.0));
+  ASSERT_EQ(r.status, solve::nonlinear_status::converged) << solve::to_string(r.status);
+  // y0 + y0^3/10 = 1/2: Cardano's real root of y^3 + 10 y - 5 = 0.
+  const double q = 2.5, p3 = 10.0 / 3.0, d = std::sqrt(q * q + p3 * p3 * p3);
+  EXPECT_TRUE(near(r.y(0), std::cbrt(q + d) + std::cbrt(q - d), 1e-10)) << r.y(0);
+  EXPECT_TRUE(near(r.y(1), std::tan(1.2), 1e-10)) << r.y(1);
 }
 
 }  // namespace
