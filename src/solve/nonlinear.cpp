@@ -26,6 +26,7 @@ struct functor {
   bool failed = false;
   int jacobians = 0;       // evaluations of the Jacobian by f
   double last_norm = 0.0;  // |F| at the last evaluation (the last trial point)
+  Eigen::VectorXd last_y{};
   Eigen::VectorXd jacobian_at{};
   Eigen::MatrixXd jacobian{};
   int operator()(const Eigen::VectorXd& y, Eigen::VectorXd& fvec) {
@@ -34,6 +35,7 @@ struct functor {
       return -1;
     }
     last_norm = fvec.norm();
+    last_y = y;
     return 0;
   }
   int df(const Eigen::VectorXd& y, Eigen::MatrixXd& fjac) {
@@ -90,8 +92,8 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
   // transfer; valgrind showed the next dogleg step reading that memory (tests/solve/
   // test_nonlinear.cpp, DecoupledSystem...). Each step therefore uses the exact Jacobian at
   // the current point: a dogleg trust-region Newton iteration.
-  // No progress, as in MINPACK's hybrj (nslow2 == 5 Jacobians without a 10 % reduction of |F|^2,
-  // up to two trials each): 10 consecutive trial steps without that reduction.
+  // No progress, as MINPACK's hybrj's nslow1: 10 consecutive trial steps that reduce |F|^2 by
+  // less than 0.1 % (its nslow2, counted in Jacobians, has no counterpart here).
   int slow = 0;
   while (st == Running || st == RelativeErrorTooSmall || st == TooManyFunctionEvaluation) {
     const double before = solver.fnorm;
@@ -103,7 +105,14 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
       best = y;
     }
     if (solver.fnorm <= opt.tolerance || fn.jacobians >= opt.max_iterations) break;
-    slow = fn.last_norm < before && 1.0 - std::pow(fn.last_norm / before, 2) >= 0.1 ? 0 : slow + 1;
+    slow = fn.last_norm < before && 1.0 - std::pow(fn.last_norm / before, 2) >= 1e-3 ? 0 : slow + 1;
+    // Until a step is accepted, solveOneStep resets the trust radius to factor |D y0| (capped by
+    // the step): shrink it here to half the rejected step, as hybrj's inner loop would.
+    if (solver.iter == 1) {
+      const double xnorm = solver.diag.cwiseProduct(y).stableNorm();
+      const double pnorm = solver.diag.cwiseProduct(fn.last_y - y).stableNorm();
+      solver.parameters.factor = 0.5 * pnorm / (xnorm > 0.0 ? xnorm : 1.0);
+    }
     if (slow >= 10 || solver.nfev >= 20 * opt.max_iterations) break;
   }
   res.iterations = fn.jacobians;
