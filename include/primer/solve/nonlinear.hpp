@@ -1,11 +1,8 @@
 #pragma once
-// Square nonlinear systems F(y) = 0 by Powell's dogleg trust-region method with a user Jacobian:
-// the step, scaling and trust-radius control of MINPACK's hybrj as ported in Eigen's unsupported
-// NonLinearOptimization module, driven one trial step at a time so that it stops on the residual
-// norm, which is what a shooting problem must meet, rather than only on the relative size of the
-// step. Every step uses the exact Jacobian at the current point (hybrj's Broyden rank-1 updates
-// are skipped: Eigen 3.4's r1updt applies uninitialised rotations when the system decouples; see
-// src/solve/nonlinear.cpp), evaluated once per accepted point.
+// Square nonlinear systems F(y) = 0 by Powell's hybrid (dogleg) method with a user Jacobian:
+// MINPACK's hybrj as ported in Eigen's unsupported NonLinearOptimization module. The iteration is
+// driven step by step so that it stops on the residual norm, which is what a shooting problem
+// must meet, rather than only on the relative size of the step.
 #include <Eigen/Core>
 
 #include <functional>
@@ -25,7 +22,7 @@ const char* to_string(nonlinear_status s);
 
 struct nonlinear_options {
   double tolerance = 1e-11;   // on the Euclidean norm of F
-  int max_iterations = 100;   // Jacobian evaluations (one per accepted step)
+  int max_iterations = 100;   // Jacobian evaluations
   double step_bound = 10.0;   // MINPACK's `factor`: initial trust radius relative to |D y0|
 };
 
