@@ -31,7 +31,8 @@ struct functor {
   }
   int df(const Eigen::VectorXd& y, Eigen::MatrixXd& fjac) {
     Eigen::VectorXd fvec(y.size());
-    if (!f(y, fvec, &fjac) || !fjac.allFinite()) {
+    fjac.setZero(y.size(), y.size());  // the contract: f writes only the nonzero entries
+    if (!f(y, fvec, &fjac) || fjac.rows() != y.size() || fjac.cols() != y.size() || !fjac.allFinite()) {
       failed = true;
       return -1;
     }
@@ -58,6 +59,12 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
     res.status = nonlinear_status::converged;
     return res;
   }
+  // Known defect, not guarded here (see tests/solve/test_nonlinear.cpp, DISABLED_Decoupled...):
+  // Eigen 3.4's Broyden update (r1updt.h) sets v_givens[j] to the identity where it should set
+  // w_givens[j] when the spike element w[j] is exactly zero, so r1mpyq then applies a rotation
+  // left uninitialised by JacobiRotation's default constructor to Q and Q^T F. Exact zeros arise
+  // when the system decouples (e.g. the out-of-plane part of a coplanar transfer); the result
+  // then depends on the heap (valgrind: uninitialised reads in dogleg.h).
   functor fn{f};
   Eigen::HybridNonLinearSolver<functor> solver(fn);
   solver.parameters.factor = opt.step_bound;
