@@ -31,7 +31,8 @@ struct functor {
   }
   int df(const Eigen::VectorXd& y, Eigen::MatrixXd& fjac) {
     Eigen::VectorXd fvec(y.size());
-    fjac.setZero(y.size(), y.size());  // the contract: f writes only the nonzero entries
+    // f may write only the nonzero entries: the Jacobian is passed in as an n x n zero matrix.
+    fjac.setZero(y.size(), y.size());
     if (!f(y, fvec, &fjac) || fjac.rows() != y.size() || fjac.cols() != y.size() || !fjac.allFinite()) {
       failed = true;
       return -1;

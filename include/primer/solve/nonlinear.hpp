@@ -35,9 +35,8 @@ struct nonlinear_result {
   int evaluations = 0;       // F evaluations
 };
 
-// F(y, residual, jacobian): fills the residual and, when `jacobian` is not null, the Jacobian
-// (passed in as an n x n zero matrix, so only nonzero entries need be written); returns false
-// when F cannot be evaluated at y.
+// F(y, residual, jacobian): fills the residual and, when `jacobian` is not null, the Jacobian;
+// returns false when F cannot be evaluated at y.
 using residual_function =
     std::function<bool(const Eigen::VectorXd& y, Eigen::VectorXd& residual, Eigen::MatrixXd* jacobian)>;
 
