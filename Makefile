@@ -38,11 +38,15 @@ test: build
 # randomised trials (PRIMER_TEST_SCALE). Built at -O0 without debug information: with -g the
 # template-heavy sources take 4 times longer to compile. It takes much longer than the Release
 # suite (its tests alone 27 min on 2 cores, session 5), so CI runs it after `make test`.
+# Left out under the sanitizers: the three command-line tests that solve every example again
+# (the demo and the example sweeps: about 8 min of the 27 under ASan, session 5); each example's
+# solver is a library test here, and the command-line paths have their own, smaller tests.
+SANITIZE_EXCLUDE := Cli\.DemoWritesTheReport|Cli\.EveryAttitudeExampleSolves|CliOrbits\.EveryTransferAndThrustExampleSolves
 test-sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON $(LAUNCHER)
 	cmake --build build-asan -j$(JOBS)
 	PRIMER_TEST_SCALE=0.05 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS) -E '$(SANITIZE_EXCLUDE)'
 
 bench: deps
 	cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DPRIMER_BUILD_BENCHMARKS=ON $(LAUNCHER)

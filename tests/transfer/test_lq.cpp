@@ -117,6 +117,21 @@ TEST(LinearQuadratic, SolutionOutlivesItsModel) {
   }
 }
 
+// A target the uncontrolled motion reaches to rounding: |d - C Phi x0| ~ 1e-16, so a miss
+// relative to it alone would call any rounding in the check propagation ill-conditioned. The
+// optimum is u = 0 with J at rounding level (the double integrator coasts x0 -> (a0 + v0 T, v0)).
+TEST(LinearQuadratic, TargetOnTheFreeMotionIsOptimalWithZeroCost) {
+  for (const double offset : {0.0, 1e-16, 1e-15}) {
+    const double T = 1.7;
+    const matrix<2> x0(0.3, 0.2);
+    const matrix<2> x1(0.3 + 0.2 * T + offset, 0.2);
+    const auto sol = solve_lq(double_integrator{}, fixed_end(0.4, T, x0, x1));
+    ASSERT_EQ(sol.summary.status, primer::solve::status::optimal) << offset << ": " << sol.summary.reason;
+    EXPECT_LT(sol.cost, 1e-24) << offset;
+    EXPECT_LT(sol.terminal_residual, 1e-12) << offset;
+  }
+}
+
 TEST(LinearQuadratic, ClosedFormTransitionWithQuadratureGramianAgrees) {
   const auto pb = fixed_end(0.4, 3.0, {0.1, -0.2}, {1.0, 0.5});
   const auto a = solve_lq(double_integrator{}, pb);

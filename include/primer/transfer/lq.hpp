@@ -117,6 +117,9 @@ struct lq_options {
   // |d - C Phi x0|, beyond which the solution is reported not_converged (ill-conditioned: the
   // rounding of the Gramian's solve, amplified by its condition number, shows in the miss).
   double residual_tolerance = 1e-7;
+  // ... and its floor, relative to the size of the states (max |d|, |C Phi x0|): a target the
+  // uncontrolled motion nearly reaches (|d - C Phi x0| at rounding level) is not ill-conditioned.
+  double residual_floor = 1e-12;
   // Closed-form models: Gauss-Legendre panels of 20 nodes per unit of tau for W.
   double quadrature_panels_per_unit = 1.0;
   // Propagate the Hamiltonian system to check the solution (and to give x(tau), p(tau)).
@@ -491,8 +494,11 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
   }
   const double jq = out.x(2 * n);
   sol.cost_residual = std::abs(jq - core.cost) / std::max(core.cost, 1e-300);
-  const double miss_scale = (pb.d - pb.c * (core.phi * pb.x0)).norm();
-  if (sol.terminal_residual > opt.residual_tolerance * miss_scale) {
+  const Eigen::VectorXd free_end = pb.c * (core.phi * pb.x0);
+  const double miss_scale = (pb.d - free_end).norm();
+  const double allowed =
+      opt.residual_tolerance * miss_scale + opt.residual_floor * std::max(pb.d.norm(), free_end.norm());
+  if (sol.terminal_residual > allowed) {
     sol.summary.status = solve::status::not_converged;
     sol.summary.reason = "ill-conditioned: the reduced Gramian has condition number " +
                          format_number(core.condition) + " and the propagated solution misses " +
