@@ -1,10 +1,13 @@
 // The nonlinear Mars-to-Earth orbit transfer (transfer/nonlinear.hpp) including its automatic
 // initialisation (issue 4 target: <= 20 ms), and its parts: the linear (Tschauner-Hempel) start
 // alone. Cases of seed 000 section 3.10c: T = 90 days 3-D (Fig. 3.19), 180 days planar with the
-// Earth circular (Fig. 3.20).
+// Earth circular (Fig. 3.20). The Tschauner-Hempel model on its own (solve_elliptic_linear) and
+// the optimal departure (transfer/departure.hpp; issue 4 target for the linear models <= 5 ms)
+// for it and for the nonlinear model.
 #include <benchmark/benchmark.h>
 
 #include "primer/transfer/bodies.hpp"
+#include "primer/transfer/departure.hpp"
 #include "primer/transfer/nonlinear.hpp"
 
 namespace {
@@ -55,5 +58,41 @@ void bm_linear_start(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(solve_linear_start(pb).cost);
 }
 BENCHMARK(bm_linear_start)->Unit(benchmark::kMicrosecond);
+
+void bm_elliptic_linear(benchmark::State& state) {
+  const nonlinear_problem pb = problem(static_cast<double>(state.range(0)), true, 2.0);
+  for (auto _ : state) {
+    const auto s = solve_elliptic_linear(pb);
+    if (s.summary.status != primer::solve::status::optimal) state.SkipWithError("not optimal");
+    benchmark::DoNotOptimize(s.cost);
+  }
+}
+BENCHMARK(bm_elliptic_linear)->Arg(90)->Arg(180)->Unit(benchmark::kMicrosecond);
+
+void bm_elliptic_linear_departure(benchmark::State& state) {
+  const nonlinear_problem pb = problem(static_cast<double>(state.range(0)), true, 0.0);
+  int evaluations = 0;
+  for (auto _ : state) {
+    const auto d = elliptic_linear_departure(pb);
+    if (d.summary.status != primer::solve::status::optimal) state.SkipWithError("not optimal");
+    evaluations = d.linear_evaluations;
+    benchmark::DoNotOptimize(d.cost);
+  }
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(bm_elliptic_linear_departure)->Arg(90)->Arg(180)->Unit(benchmark::kMillisecond);
+
+void bm_nonlinear_departure(benchmark::State& state) {
+  const nonlinear_problem pb = problem(static_cast<double>(state.range(0)), true, 0.0);
+  int solves = 0;
+  for (auto _ : state) {
+    const auto d = nonlinear_departure(pb);
+    if (d.summary.status != primer::solve::status::optimal) state.SkipWithError("not optimal");
+    solves = d.nonlinear_solves;
+    benchmark::DoNotOptimize(d.cost);
+  }
+  state.counters["nonlinear_solves"] = solves;
+}
+BENCHMARK(bm_nonlinear_departure)->Arg(90)->Arg(180)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -45,6 +45,7 @@ periodic_minimum minimise_periodic(const std::function<double(double)>& f, doubl
         boost::math::tools::brent_find_minima(shifted, centre - h, centre + h, opt.bits, iters);
     out.evaluations += static_cast<int>(iters);
     out.candidates.push_back(wrap(m.first));
+    out.candidate_values.push_back(m.second);
     if (m.second < out.value) {
       out.value = m.second;
       out.argument = wrap(m.first);
@@ -99,6 +100,130 @@ departure_result optimal_departure(const rotating_frame_problem& pb,
                                    "-point scan, each refined by Brent's method";
   res.summary.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return res;
+}
+
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+// The linear J's search, shared by both departures.
+periodic_minimum linear_search(const nonlinear_problem& pb, const transfer_departure_options& o,
+                               transfer_departure_result& res) {
+  pb.validate();
+  if (o.candidates < 1) throw_input_error("optimal_departure", "candidates", ">= 1", o.candidates);
+  nonlinear_problem trial = pb;
+  auto cost = [&](double tau0) {
+    trial.tau0 = tau0;
+    const elliptic_linear_solution s = solve_elliptic_linear(trial, false);
+    return s.summary.status == solve::status::optimal ? s.cost
+                                                      : std::numeric_limits<double>::infinity();
+  };
+  const periodic_minimum m = minimise_periodic(cost, two_pi, o.search);
+  res.linear_tau0 = m.argument;
+  res.linear_cost = m.value;
+  res.local_minima = m.local_minima;
+  res.linear_evaluations = m.evaluations;
+  res.flat = m.flat;
+  return m;
+}
+
+double elapsed(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+elliptic_linear_departure_result elliptic_linear_departure(const nonlinear_problem& pb,
+                                                           const transfer_departure_options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  elliptic_linear_departure_result res;
+  const periodic_minimum m = linear_search(pb, o, res);
+  nonlinear_problem at = pb;
+  at.tau0 = m.argument;
+  res.solution = solve_elliptic_linear(at);
+  res.tau0 = m.argument;
+  res.cost = res.solution.cost;
+  res.summary = res.solution.summary;
+  res.summary.evaluations = m.evaluations;
+  if (res.summary.status == solve::status::optimal)
+    res.summary.reason += m.flat ? "; J independent of tau0 (flat scan), tau0 the scan's best point"
+                                 : "; tau0 the global minimum over " +
+                                       std::to_string(m.local_minima) + " local minima of a " +
+                                       std::to_string(o.search.scan_points) + "-point scan";
+  res.summary.wall_time = elapsed(start);
+  return res;
+}
+
+nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
+                                               const transfer_departure_options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  nonlinear_departure_result res;
+  const periodic_minimum m = linear_search(pb, o, res);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  auto wrap = [](double a) {
+    const double w = std::fmod(a, two_pi);
+    return w < 0.0 ? w + two_pi : w;
+  };
+  nonlinear_problem trial = pb;
+  std::optional<nonlinear_solution> best;
+  auto solve_at = [&](double tau0) {
+    trial.tau0 = wrap(tau0);
+    nonlinear_solution s = solve_nonlinear(trial, o.solver);
+    ++res.nonlinear_solves;
+    const bool ok = s.summary.status == solve::status::optimal;
+    const double j = ok ? s.cost : inf;
+    if (ok && (!best || j < best->cost)) best = std::move(s);
+    return j;
+  };
+  // The candidates: the linear minima by increasing linear J (the scan's best when flat).
+  std::vector<std::pair<double, double>> linear;
+  for (std::size_t k = 0; k < m.candidates.size(); ++k)
+    linear.emplace_back(m.candidate_values[k], m.candidates[k]);
+  if (linear.empty()) linear.emplace_back(m.value, m.argument);
+  std::sort(linear.begin(), linear.end());
+  if (static_cast<int>(linear.size()) > o.candidates) linear.resize(o.candidates);
+  for (const auto& [jl, t] : linear) {
+    res.candidates.push_back(t);
+    res.candidate_costs.push_back(solve_at(t));
+  }
+  const double best_candidate =
+      *std::min_element(res.candidate_costs.begin(), res.candidate_costs.end());
+  // Brent on the nonlinear J from each candidate within the margin (none when the scan was flat:
+  // J does not depend on tau0).
+  const double h = two_pi / o.search.scan_points;
+  if (!m.flat && std::isfinite(best_candidate)) {
+    for (std::size_t k = 0; k < res.candidates.size(); ++k) {
+      if (!(res.candidate_costs[k] <= best_candidate * (1.0 + o.refine_margin))) continue;
+      double centre = res.candidates[k];
+      for (int walk = 0; walk < 5; ++walk) {
+        std::uintmax_t iters = 60;
+        const auto r = boost::math::tools::brent_find_minima(solve_at, centre - h, centre + h,
+                                                             o.bits, iters);
+        const bool at_edge = std::abs(std::abs(r.first - centre) - h) < 1e-3 * h;
+        centre = r.first;
+        if (!at_edge) break;
+      }
+    }
+  }
+  if (best) {
+    res.solution = std::move(*best);
+  } else {
+    trial.tau0 = m.argument;
+    res.solution = solve_nonlinear(trial, o.solver);
+    ++res.nonlinear_solves;
+  }
+  res.tau0 = res.solution.tau0;
+  res.cost = res.solution.summary.status == solve::status::optimal ? res.solution.cost : inf;
+  res.summary = res.solution.summary;
+  if (res.summary.status == solve::status::optimal)
+    res.summary.reason += "; tau0 the best of " + std::to_string(res.candidates.size()) +
+                          " minima of the linear J refined by Brent's method on the nonlinear J (" +
+                          std::to_string(res.nonlinear_solves) + " nonlinear solves)";
+  else
+    res.summary.reason = "no nonlinear solve of the departure search converged (" +
+                         std::to_string(res.nonlinear_solves) + " tried): " + res.summary.reason;
+  res.summary.wall_time = elapsed(start);
   return res;
 }
 

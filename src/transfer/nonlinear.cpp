@@ -331,65 +331,191 @@ void nonlinear_problem::validate() const {
   require_finite(context, "tau0", tau0);
 }
 
+namespace {
+
+// The target's state X(l) mapped into O(tauf)'s frame: d = M_f (X(l) - X_O), and M_f X'(l).
+void set_target(const normalised& c, const mat6& mf, double l, lq_problem<6>& q) {
+  const curve_point cp = point_on(c.q1, l);
+  q.d = mf * (cp.x - c.o_f);
+  if (c.kind == transfer_target::orbit) {
+    q.dq = mf * cp.dx;
+  } else {
+    q.dq.resize(6, 0);
+  }
+}
+
+}  // namespace
+
 linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt) {
   pb.validate();
   const normalised c = normalise(pb);
   linear_start out;
-  const elliptic_linear model{c.initial.e};
-  const mat6 m0 = frame_jacobian(c.x0), mf = frame_jacobian(c.o_f);
   lq_problem<6> q;
+  const elliptic_linear model{c.initial.e};
+  const mat6 m0 = frame_jacobian(c.x0);
+  const mat6 mf = frame_jacobian(c.o_f);
   q.tau0 = c.tau0;
   q.T = pb.T;
   q.c = mat6::Identity();
   lq_options lo;
   lo.verify = false;
   const bool orbit = c.kind == transfer_target::orbit;
-  // Orbit: start at the target point in the direction of O (a scan of the target orbit), then
-  // re-linearise about the arrival point each linear solve finds.
+  // The first solve: the body's state, or the target orbit's point in the direction of O(tauf).
   double l = c.l_body;
+  // Orbit: a scan of the target orbit in true anomaly (no Kepler equation), r and v from its
+  // perifocal directions P, Q: mean longitudes and states of its points.
+  constexpr int scan = 72;
+  std::vector<std::pair<double, vec6>> points;
   if (orbit) {
+    const orbit_elements& t = c.target;
+    auto at = [&t](double nu) {
+      return orbit::to_state(orbit::elements3{t.a, t.e, t.i, t.raan, t.argp, nu}, 1.0).r.normalized();
+    };
+    const vec3 P = at(0.0), Q = at(0.5 * pi);
+    const double p = t.a * (1.0 - t.e * t.e), vs = 1.0 / std::sqrt(p);
     const vec3 ro = c.o_f.head<3>().normalized();
     double best = -2.0;
-    constexpr int scan = 72;
     for (int k = 0; k < scan; ++k) {
-      const double lk = c.l_o + two_pi * k / scan;
-      const double cosine = point_on(c.q1, lk).x.head<3>().normalized().dot(ro);
+      const double nu = two_pi * k / scan, cn = std::cos(nu), sn = std::sin(nu);
+      vec6 x;
+      x << p / (1.0 + t.e * cn) * (cn * P + sn * Q), vs * (-sn * P + (t.e + cn) * Q);
+      const double lk = c.w_target + orbit::mean_from_true(nu, t.e);
+      points.emplace_back(lk, x);
+      const double cosine = x.head<3>().normalized().dot(ro);
       if (cosine > best) {
         best = cosine;
         l = lk;
       }
     }
   }
-  // Phi(tauf, tau0) and the Gramian once; each pass re-solves the terminal equations only.
-  auto set_target = [&](double lk) {
-    const curve_point cp = point_on(c.q1, lk);
-    q.d = mf * (cp.x - c.o_f);
-    if (orbit) {
-      q.dq = mf * cp.dx;
-    } else {
-      q.dq.resize(6, 0);
-    }
-  };
-  set_target(l);
-  lq_core<6> core = solve_lq_core(model, q, lo);
-  const int passes = orbit ? std::max(1, opt.linear_iterations) : 1;
-  for (int k = 0; k < passes; ++k) {
-    if (k > 0) {
-      set_target(l);
-      core.status = solve::status::optimal;
-      detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
-    }
+  set_target(c, mf, l, q);
+  lq_core<6> core = solve_lq_core(model, q, lo);  // Phi(tauf, tau0) and W, once
+  auto take = [&] {
     out.status = core.status;
-    if (out.status != solve::status::optimal) return out;
+    out.reason = core.reason;
     out.cost = core.cost;
     out.p0 = m0.transpose() * (core.phi.transpose() * (q.c.transpose() * core.nu));
-    if (!orbit) break;
-    const double dl = core.q(0);
-    l += dl;
-    if (std::abs(dl) < 1e-10) break;
+    out.arrival_longitude = l;
+    return core.status == solve::status::optimal;
+  };
+  if (!take() || !orbit) return out;
+  out.arrival_converged = false;
+
+  // J(l) = r^T W^-1 r / 2 with its derivatives in l (C = I, so the engine's G is W).
+  const Eigen::LDLT<mat6> w(core.gramian);
+  const vec6 free = core.phi * q.x0;
+  struct along {
+    double j, g, h, gn;  // J, dJ/dl, d2J/dl2, the Gauss-Newton r'^T W^-1 r'
+  };
+  auto eval = [&](double li) {
+    const curve_point cp = point_on(c.q1, li);
+    const vec6 r = mf * (cp.x - c.o_f) - free, r1 = mf * cp.dx, r2 = mf * cp.ddx;
+    const vec6 y = w.solve(r), z = w.solve(r1);
+    along a;
+    a.j = 0.5 * r.dot(y);
+    a.g = r1.dot(y);
+    a.gn = r1.dot(z);
+    a.h = a.gn + r2.dot(y);
+    return a;
+  };
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [lk, x] : points) {
+    const vec6 r = mf * (x - c.o_f) - free;
+    if (const double j = 0.5 * r.dot(w.solve(r)); j < best) {
+      best = j;
+      l = lk;
+    }
   }
-  out.arrival_longitude = l;
+  along a = eval(l);
+  for (int k = 0; k < std::max(1, opt.linear_iterations) && !out.arrival_converged; ++k) {
+    double step = -a.g / (a.h > 0.0 ? a.h : a.gn);
+    step = std::clamp(step, -0.5, 0.5);
+    along trial = eval(l + step);
+    for (int halving = 0; halving < 30 && trial.j > a.j && std::abs(step) >= opt.linear_tolerance;
+         ++halving) {
+      step *= 0.5;
+      trial = eval(l + step);
+    }
+    ++out.arrival_iterations;
+    out.arrival_converged = std::abs(step) < opt.linear_tolerance;
+    l += step;
+    a = trial;
+  }
+  out.arrival_curvature = a.h;
+  // The engine at the arrival point: q = dl ~ 0, the costate and J.
+  set_target(c, mf, l, q);
+  core.status = solve::status::optimal;
+  detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
+  take();
   return out;
+}
+
+elliptic_linear_solution solve_elliptic_linear(const nonlinear_problem& pb, bool verify) {
+  const auto start = std::chrono::steady_clock::now();
+  pb.validate();
+  const normalised c = normalise(pb);
+  const bool orbit = c.kind == transfer_target::orbit;
+  const mat6 mf = frame_jacobian(c.o_f);
+  // The first-order target: dX/dq (q1 - q0) by the 5-point central difference along the unit
+  // direction of q1 - q0, and X'(l_O) on the initial orbit.
+  const Eigen::Matrix<double, 5, 1> q0(c.q0.a, c.q0.h, c.q0.k, c.q0.p, c.q0.q),
+      q1(c.q1.a, c.q1.h, c.q1.k, c.q1.p, c.q1.q);
+  const double size = (q1 - q0).norm();
+  vec6 dx = vec6::Zero();
+  if (size > 0.0) {
+    const Eigen::Matrix<double, 5, 1> u = (q1 - q0) / size;
+    auto x_at = [&](double s) {
+      const Eigen::Matrix<double, 5, 1> q = q0 + s * u;
+      return point_on(equinoctial{q(0), q(1), q(2), q(3), q(4)}, c.l_o).x;
+    };
+    constexpr double h = 1e-3;
+    dx = size * (8.0 * (x_at(h) - x_at(-h)) - (x_at(2 * h) - x_at(-2 * h))) / (12.0 * h);
+  }
+  const vec6 tangent = mf * point_on(c.q0, c.l_o).dx;
+  lq_problem<6> q;
+  q.tau0 = c.tau0;
+  q.T = pb.T;
+  q.c = mat6::Identity();
+  q.d = mf * dx;
+  if (orbit) {
+    q.dq = tangent;
+  } else {
+    q.d += tangent * (c.l_body - c.l_o);
+    q.dq.resize(6, 0);
+  }
+  lq_options lo;
+  lo.verify = verify;
+  elliptic_linear_solution sol;
+  sol.target = c.kind;
+  sol.tau0 = c.tau0;
+  sol.tauf = c.tf;
+  sol.lq = solve_lq(elliptic_linear{c.initial.e}, q, lo);
+  solve::summary& sum = sol.summary;
+  sum = sol.lq.summary;
+  sol.cost = sol.lq.cost;
+  sol.terminal_residual = sol.lq.terminal_residual;
+  sol.transversality_residual = sol.lq.transversality_residual;
+  sol.cost_residual = sol.lq.cost_residual;
+  sol.gramian_condition = sol.lq.gramian_condition;
+  if (sum.status == solve::status::optimal) {
+    sol.arrival_angle = orbit ? sol.lq.q(0) : c.l_body - c.l_o;
+    const double m = c.l_o + sol.arrival_angle - c.w_target;
+    sol.arrival_mean_anomaly = wrap(m);
+    sol.arrival_true_anomaly = wrap(orbit::true_from_mean(m, c.target.e));
+    // The linear arrival position O + R^T (x, y, z), R the frame's rows (M_f's position block).
+    const vec6 xf = q.d + q.dq * sol.lq.q;
+    Eigen::Matrix3d rot;
+    for (int k = 0; k < 3; ++k) rot.row(k) = mf.block<1, 3>(2 * k, 0);
+    const vec3 ro = c.o_f.head<3>();
+    const vec3 rf = ro + rot.transpose() * vec3(xf(0), xf(2), xf(4));
+    const vec3 h0 = c.x0.head<3>().cross(c.x0.tail<3>()).normalized();
+    sol.delta_theta = std::atan2(h0.dot(ro.cross(rf)), ro.dot(rf));
+    sum.reason = std::string("exact LQ solution of the Tschauner-Hempel equations, the target first "
+                             "order in the separation") +
+                 (orbit ? " and the arrival angle (eq. 3.43 for it)" : "");
+  }
+  sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sol;
 }
 
 namespace {

@@ -60,14 +60,15 @@ io::table linear_trajectory(const std::function<matrix<6>(double)>& x, const std
   return t;
 }
 
-io::plot linear_plot(const std::string& path_title, const std::string& xl, const std::string& yl) {
+io::plot linear_plot(const std::string& path_title, const std::string& xl, const std::string& yl,
+                     const std::string& ul = "u = A / (l n^2)") {
   return {"trajectory",
           "set terminal pngcairo size 900,900 noenhanced font ',11'\nset datafile separator ','\n"
           "set output 'trajectory.png'\nset multiplot layout 2,1\nset grid\n"
           "set title '" + path_title + "'\nset xlabel '" + xl + "'\nset ylabel '" + yl + "'\n"
           "plot 'trajectory.csv' skip 1 using 2:4 with lines lw 2 title 'in plane', "
           "'' skip 1 using 2:6 with lines lw 2 title 'x5 against x1'\n"
-          "set title 'the optimal thrust acceleration'\nset xlabel 'tau'\nset ylabel 'u = A / (l n^2)'\n"
+          "set title 'the optimal thrust acceleration'\nset xlabel 'tau'\nset ylabel '" + ul + "'\n"
           "plot 'trajectory.csv' skip 1 using 1:8 with lines lw 2 title 'u1', "
           "'' skip 1 using 1:9 with lines lw 2 title 'u2', '' skip 1 using 1:10 with lines lw 2 "
           "title 'u3'\nunset multiplot\n"};
@@ -263,6 +264,9 @@ io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, doubl
   };
   io::json out = io::json::object();
   out["tschauner_hempel"] = entry(linear_cost);
+  const elliptic_linear_solution th = solve_elliptic_linear(pb, false);
+  out["elliptic_linear"] = entry(th.summary.status == solve::status::optimal ? std::optional<double>(th.cost)
+                                                                              : std::nullopt);
   std::optional<double> rf_exact, rf_seed, el;
   if (q.representable) {
     rotating_frame_problem rf;
@@ -285,26 +289,35 @@ io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, doubl
   return out;
 }
 
-io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_target target) {
+// The transfer of models nonlinear and elliptic_linear: the orbits by elements, by bodies or by
+// the seed's parameters; T or T_days; tau0 a number or `optimal` (nullopt).
+struct transfer_input {
   nonlinear_problem pb;
+  const body_elements* from = nullptr;  // with bodies: the initial body
+  double a0_si = 0.0;                   // with bodies: its semimajor axis, m
+  std::optional<double> tau0;
+};
+
+transfer_input read_transfer(const io::json& doc, io::key_reader& keys, transfer_target target,
+                             const std::string& model) {
+  transfer_input in;
+  nonlinear_problem& pb = in.pb;
   pb.target = target;
   const bool bodies = keys.has("bodies");
   bool seed_keys = false;
   for (const char* k : seed_parameter_keys) {
     if (keys.has(k)) seed_keys = true;
-    only_with(keys, k, !bodies, "model nonlinear without bodies (the bodies give the orbits)");
+    only_with(keys, k, !bodies, "model " + model + " without bodies (the bodies give the orbits)");
   }
-  double a0_si = 0.0;
-  const body_elements* from = nullptr;
   if (bodies) {
     keys.ignore("bodies");
     const io::json& b = doc.at("bodies");
     if (!b.is_array() || b.size() != 2 || !b[0].is_string() || !b[1].is_string())
       throw_input_error(context, "bodies", "a list of two body names ([mars, earth])", b.dump());
-    from = &body_by_name(b[0].get<std::string>(), "bodies[0]");
+    in.from = &body_by_name(b[0].get<std::string>(), "bodies[0]");
     const body_elements& to = body_by_name(b[1].get<std::string>(), "bodies[1]");
-    const orbit_elements e0 = from->elements(), e1 = to.elements();
-    a0_si = e0.a;
+    const orbit_elements e0 = in.from->elements(), e1 = to.elements();
+    in.a0_si = e0.a;
     pb.initial_orbit = e0;
     pb.target_orbit = e1;
     // Lengths in a0, time tau = n0 t: the field's mu is then 1.
@@ -340,36 +353,105 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
   if (keys.has("T_days")) {
     if (!bodies) throw_input_error(context, "T_days", "used with bodies only (T is in tau otherwise)", "a value");
     if (keys.has("T")) throw_input_error(context, "T", "absent when T_days is given", "both");
-    pb.T = days_to_tau(keys.number("T_days", 1e-6, 1e6), *from);
+    pb.T = days_to_tau(keys.number("T_days", 1e-6, 1e6), *in.from);
   } else {
     pb.T = keys.number("T", 1e-6, 1e4);
   }
-  if (doc.contains("tau0") && doc.at("tau0").is_string())
-    throw_input_error(context, "tau0", "a number for model nonlinear (no departure search there yet)",
-                      doc.at("tau0").dump());
-  pb.tau0 = keys.number("tau0", -inf, inf, 0.0);
+  in.tau0 = read_tau0(keys, doc);
+  pb.tau0 = in.tau0.value_or(0.0);
   only_with(keys, "target_phase", target == transfer_target::rendezvous, "target: rendezvous");
   pb.target_phase = keys.number("target_phase", -inf, inf, 0.0);
   keys.finish(accepted_keys);
   pb.validate();
+  return in;
+}
 
-  const nonlinear_solution s = solve_nonlinear(pb);
+// The fields both transfer models report: tau0, T, units, the departure search, T_days.
+void transfer_fields(const transfer_input& in, double tau0, const transfer_departure_result* d, io::report& r) {
+  r.fields["tau0"] = tau0;
+  r.fields["tau0_given"] = in.tau0.has_value();
+  r.fields["T"] = in.pb.T;
+  r.fields["units"] = in.from ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
+                                "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"
+                              : "lengths in the initial orbit's a, tau = n0 t from its perigee; J dimensionless";
+  if (in.from) r.fields["T_days"] = tau_to_days(in.pb.T, *in.from);
+  if (d)
+    r.fields["departure"] = {{"local_minima", d->local_minima},
+                             {"evaluations", d->linear_evaluations},
+                             {"flat", d->flat},
+                             {"linear_tau0", d->linear_tau0},
+                             {"linear_cost", d->linear_cost},
+                             {"nonlinear_solves", d->nonlinear_solves},
+                             {"candidates", d->candidates},
+                             {"candidate_costs", d->candidate_costs}};
+}
+
+io::report elliptic_linear_report(const io::json& doc, io::key_reader& keys, transfer_target target) {
+  const transfer_input in = read_transfer(doc, keys, target, "elliptic_linear");
   io::report r;
   r.problem = context;
-  r.fields["tau0"] = pb.tau0;
-  r.fields["T"] = pb.T;
+  elliptic_linear_solution s;
+  solve::summary sum;
+  if (in.tau0) {
+    s = solve_elliptic_linear(in.pb);
+    sum = s.summary;
+    transfer_fields(in, s.tau0, nullptr, r);
+  } else {
+    elliptic_linear_departure_result d = elliptic_linear_departure(in.pb);
+    transfer_fields(in, d.tau0, &d, r);
+    sum = d.summary;
+    s = std::move(d.solution);
+  }
+  if (!record(r, sum, s.cost)) return r;
+  // The same linear dynamics to the exact target (the nonlinear model's start, nonlinear.hpp).
+  const nonlinear_problem at = [&] {
+    nonlinear_problem p = in.pb;
+    p.tau0 = s.tau0;
+    return p;
+  }();
+  const linear_start exact = solve_linear_start(at);
+  r.fields["exact_target_cost"] = exact.status == solve::status::optimal ? io::json(exact.cost) : io::json(nullptr);
+  r.fields["arrival_angle"] = s.arrival_angle;
+  if (in.from) r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, in.a0_si);
+  r.fields["delta_theta"] = s.delta_theta;
+  r.fields["arrival_mean_anomaly"] = s.arrival_mean_anomaly;
+  r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
+  r.fields["pmp_checks"] = {{"terminal_residual", s.terminal_residual},
+                            {"transversality_residual", s.transversality_residual},
+                            {"cost_residual", s.cost_residual},
+                            {"gramian_condition", s.gramian_condition}};
+  r.tables.push_back(linear_trajectory([&](double t) { return s.state(t); }, [&](double t) { return s.control(t); },
+                                       s.tau0, in.pb.T));
+  r.plots.push_back(linear_plot("power-limited transfer, Tschauner-Hempel: the path relative to O (rotating frame, "
+                                "units of a0)",
+                                "x1 (along-track)", "x3 (radial)", "u = A / (a0 n0^2)"));
+  return r;
+}
+
+io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_target target) {
+  const transfer_input in = read_transfer(doc, keys, target, "nonlinear");
+  nonlinear_problem pb = in.pb;
+  io::report r;
+  r.problem = context;
+  nonlinear_solution s;
+  solve::summary sum;
+  if (in.tau0) {
+    s = solve_nonlinear(pb);
+    sum = s.summary;
+    transfer_fields(in, pb.tau0, nullptr, r);
+  } else {
+    nonlinear_departure_result d = nonlinear_departure(pb);
+    pb.tau0 = d.tau0;
+    transfer_fields(in, d.tau0, &d, r);
+    sum = d.summary;
+    s = std::move(d.solution);
+  }
   r.fields["linear_cost"] = s.linear_cost;
   r.fields["linear_models"] = linear_models_of(
       pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN());
   r.fields["stages"] = s.stages;
-  r.fields["units"] = bodies ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
-                               "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"
-                             : "lengths in the initial orbit's a, tau = n0 t from its perigee; J dimensionless";
-  if (!record(r, s.summary, s.cost)) return r;
-  if (bodies) {
-    r.fields["T_days"] = tau_to_days(pb.T, *from);
-    r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, a0_si);
-  }
+  if (!record(r, sum, s.cost)) return r;
+  if (in.from) r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, in.a0_si);
   r.fields["delta_theta"] = s.delta_theta;
   r.fields["arrival_mean_anomaly"] = s.arrival_mean_anomaly;
   r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
@@ -406,22 +488,25 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
 io::report solve_file(const io::json& doc) {
   io::key_reader keys(doc, context);
   keys.ignore("problem");
-  const std::string model = keys.choice("model", {"rotating_frame", "elements", "nonlinear"}, "rotating_frame");
+  const std::string model =
+      keys.choice("model", {"rotating_frame", "elements", "elliptic_linear", "nonlinear"}, "rotating_frame");
   const bool rotating = model == "rotating_frame";
   only_with(keys, "expansion", rotating, "model: rotating_frame");
   const std::string expansion = keys.choice("expansion", {"exact", "seed"}, "exact");
   const std::string target_name = keys.choice("target", {"orbit", "rendezvous"}, "orbit");
   const transfer_target target = transfer_target_from_string(target_name);
-  if (target == transfer_target::rendezvous && model != "nonlinear")
-    throw_input_error(context, "target", "'orbit' for the linear models (rendezvous: model nonlinear)", "'rendezvous'");
+  const bool two_orbits = model == "nonlinear" || model == "elliptic_linear";
+  if (target == transfer_target::rendezvous && !two_orbits)
+    throw_input_error(context, "target", "'orbit' for models rotating_frame and elements (rendezvous: models "
+                      "nonlinear and elliptic_linear)", "'rendezvous'");
 
-  if (model == "nonlinear") {
-    io::report r = nonlinear_report(doc, keys, target);
+  if (two_orbits) {
+    io::report r = model == "nonlinear" ? nonlinear_report(doc, keys, target) : elliptic_linear_report(doc, keys, target);
     r.fields.update({{"model", model}, {"target", target_name}});
     return r;
   }
   for (const char* k : {"initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"})
-    only_with(keys, k, false, "model: nonlinear");
+    only_with(keys, k, false, "models nonlinear and elliptic_linear");
   const double T = keys.number("T", 1e-6, 1e4);
   const std::optional<double> tau0 = read_tau0(keys, doc);
   const double lambda = keys.number("lambda", -0.999, 10.0, 0.0);

@@ -45,6 +45,11 @@ TEST(CliOrbits, EveryTransferAndThrustExampleSolves) {
   EXPECT_GE(count, 5);
 }
 
+double model_cost(const json& j, const char* model) { return j["linear_models"][model]["cost"].get<double>(); }
+double model_error(const json& j, const char* model) {
+  return j["linear_models"][model]["relative_error"].get<double>();
+}
+
 // Eq. 3.75 (Gobetz): circles l and l (1 + lambda), arrival angle free.
 double gobetz(double lambda, double T) {
   const double s = std::sin(T / 2);
@@ -122,6 +127,61 @@ TEST(CliOrbits, AlignedApseLinesOptimumBeatsTheRuleOfEq350) {
     EXPECT_LE(j["cost"].get<double>(), j["seed_closed_forms"]["cost_at_seed_tau0"].get<double>() * (1 + 1e-12));
     EXPECT_FALSE(j["tau0_given"].get<bool>());
   }
+}
+
+// ---- model elliptic_linear and tau0: optimal for the transfers between two orbits ----
+
+// From a circle to a coplanar circle (seed keys, lambda the a-ratio): the Tschauner-Hempel linear
+// theory is Gobetz's eq. 3.75 (its terminal conditions are first order in the separation, as eq.
+// 3.41); the nonlinear model reports the same J as its `elliptic_linear` linear model, and its
+// linear start (the exact target circle, `exact_target_cost`) misses eq. 3.75 by O(lambda).
+TEST(CliOrbits, EllipticLinearFromACircleIsEq375) {
+  for (double T : {1.0, 4.71238898038469}) {
+    const std::string args = example("transfer", "circle_to_circle.yaml") + " --set lambda=0.01 --set T=" +
+                             std::to_string(T);
+    const json j = solve(args + " --set model=elliptic_linear");
+    ASSERT_EQ(j["status"], "optimal") << j.dump();
+    EXPECT_EQ(j["model"], "elliptic_linear");
+    const double ref = gobetz(0.01, std::stod(std::to_string(T)));
+    EXPECT_NEAR(j["cost"].get<double>() / ref, 1.0, 1e-9) << T;
+    EXPECT_GT(std::abs(j["exact_target_cost"].get<double>() / ref - 1.0), 1e-3) << T;
+    EXPECT_LT(j["pmp_checks"]["terminal_residual"].get<double>(), 1e-12);
+    EXPECT_LT(j["pmp_checks"]["transversality_residual"].get<double>(), 1e-9);
+    const json nl = solve(args + " --set model=nonlinear");
+    ASSERT_EQ(nl["status"], "optimal");
+    EXPECT_NEAR(model_cost(nl, "elliptic_linear") / j["cost"].get<double>(), 1.0, 1e-12);
+    EXPECT_NEAR(model_cost(nl, "tschauner_hempel") / j["exact_target_cost"].get<double>(), 1.0, 1e-12);
+  }
+}
+
+// The Mars-Earth example: J_SI by eq. 3.79 written out, and its optimal departure no worse than
+// any of 12 departures given by hand (each its own solve).
+TEST(CliOrbits, MarsEarthEllipticLinearDepartsAtTheMinimum) {
+  const std::string file = example("transfer", "mars_earth_elliptic_linear.yaml");
+  const json j = solve(file);
+  ASSERT_EQ(j["status"], "optimal") << j.dump();
+  EXPECT_FALSE(j["tau0_given"].get<bool>());
+  const double mu = 1.32712440018e20, a0 = 1.5237 * 1.495978707e11;
+  EXPECT_NEAR(j["J_SI"].get<double>(), std::pow(mu, 1.5) * std::pow(a0, -2.5) * j["cost"].get<double>() * 1e-3, 1e-12);
+  for (int k = 0; k < 12; ++k) {
+    const json g = solve(file + " --set tau0=" + std::to_string(2 * pi * k / 12));
+    ASSERT_EQ(g["status"], "optimal");
+    EXPECT_LE(j["cost"].get<double>(), g["cost"].get<double>()) << k;
+  }
+}
+
+// The nonlinear optimal departure: no worse than the nonlinear J at the linear optimum and at
+// Mars' perihelion (the other example), found in a reported number of nonlinear solves.
+TEST(CliOrbits, MarsEarthNonlinearOptimalDepartureBeatsTheLinearOptimum) {
+  const json j = solve(example("transfer", "mars_earth_optimal_departure.yaml"));
+  ASSERT_EQ(j["status"], "optimal") << j.dump();
+  const json& d = j["departure"];
+  EXPECT_GT(d["nonlinear_solves"].get<int>(), 1);
+  const json at_linear = solve(example("transfer", "mars_earth_optimal_departure.yaml") + " --set tau0=" +
+                               std::to_string(d["linear_tau0"].get<double>()));
+  const json at_perihelion = solve(example("transfer", "mars_earth_nonlinear.yaml"));
+  EXPECT_LT(j["cost"].get<double>(), at_linear["cost"].get<double>());
+  EXPECT_LT(j["cost"].get<double>(), at_perihelion["cost"].get<double>());
 }
 
 TEST(CliOrbits, BrysonHoMaximumRadiusIsThePublishedFigure) {
@@ -240,10 +300,18 @@ TEST(CliOrbits, BadInputsNameTheField) {
       {fu + " --set 'target_orbit={apocenter: 1.5, pericenter: .nan}'", "target_orbit.pericenter"},
   };
   const std::string nl = example("transfer", "mars_earth_nonlinear.yaml");
+  const std::string el = example("transfer", "mars_earth_elliptic_linear.yaml");
   const std::pair<std::string, std::string> model_cases[] = {
       {nl + " --set lambda=0.1", "lambda"},
       {nl + " --set bodies=[mars,pluto]", "bodies[1]"},
-      {nl + " --set tau0=optimal", "tau0"},
+      {nl + " --set tau0=soon", "tau0"},
+      {el + " --set expansion=seed", "expansion"},
+      {el + " --set lambda=0.1", "lambda"},
+      {el + " --set target_phase=0.3", "target_phase"},
+      {el + " --set T=2", "T"},
+      {el + " --set tau0=best", "tau0"},
+      {el + " --set 'target_orbit={a: 1.2}'", "target_orbit"},
+      {el + " --set bodies=[mars]", "bodies"},
       {nl + " --set mu=2", "mu"},
       {pl + " --set T_days=90", "T_days"},
       {pl + " --set target=rendezvous", "target"},
@@ -280,7 +348,8 @@ TEST(CliOrbits, OutWritesTablesAndFigures) {
   const fs::path dir = fs::temp_directory_path() / "primer_cli_orbits_out";
   const std::pair<std::string, std::vector<std::string>> cases[] = {
       {example("thrust", "bryson_ho_max_radius.yaml"), {"trajectory", "signals"}},
-      {example("transfer", "circle_to_circle.yaml"), {"trajectory"}}};
+      {example("transfer", "circle_to_circle.yaml"), {"trajectory"}},
+      {example("transfer", "mars_earth_elliptic_linear.yaml"), {"trajectory"}}};
   const bool have_gnuplot = std::system("gnuplot --version > /dev/null 2>&1") == 0;
   for (const auto& [file, figures] : cases) {
     fs::remove_all(dir);
@@ -315,10 +384,6 @@ double eq_3_56(double alpha, double phi1, double tau0, double T) {
   return alpha * alpha * (T - std::sin(T) * std::cos(2 * (phi1 - tau0) - T)) / (T * T - std::sin(T) * std::sin(T));
 }
 
-double model_cost(const json& j, const char* model) { return j["linear_models"][model]["cost"].get<double>(); }
-double model_error(const json& j, const char* model) {
-  return j["linear_models"][model]["relative_error"].get<double>();
-}
 
 // From a circle (e0 = 0, l = a0, the p and a ratios equal): the rotating frame (exact and the
 // seed's expansion) and the element model are eq. 3.75 exactly, for the nonlinear problem's

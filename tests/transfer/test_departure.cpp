@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "primer/transfer/bodies.hpp"
 #include "primer/transfer/closed_forms.hpp"
 #include "primer/transfer/departure.hpp"
 #include "support/errors.hpp"
@@ -220,6 +221,86 @@ TEST(SeedSection35c, Figure312GlobalMinimumAmongSeveralLocalOnes) {
     EXPECT_LE(r.cost, best * (1 + 1e-12));
     EXPECT_LT(r.solution.summary.residual_norm, 1e-9);
   }
+}
+
+// ---- The departure of the Tschauner-Hempel and nonlinear transfers (elliptic_linear_departure,
+// nonlinear_departure) against brute-force scans of the same J over tau0 ----
+
+nonlinear_problem mars_earth_days(double days) {
+  mars_earth_setup s;
+  s.T = days_to_tau(days, mars);
+  s.three_d = true;
+  return mars_earth_problem(s);
+}
+
+// The minimum of J(tau0) over a uniform grid of n points of [0, 2 pi): (argument, value).
+template <class F>
+std::pair<double, double> grid_minimum(F&& f, int n) {
+  double best = 1e300, arg = 0.0;
+  for (int k = 0; k < n; ++k)
+    if (const double j = f(2 * pi * k / n); j < best) best = j, arg = 2 * pi * k / n;
+  return {arg, best};
+}
+
+TEST(TransferDeparture, TschaunerHempelOptimumIsTheBruteForceMinimum) {
+  for (double days : {90.0, 180.0}) {
+    const nonlinear_problem pb = mars_earth_days(days);
+    const auto d = elliptic_linear_departure(pb);
+    ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
+    const auto [arg, best] = grid_minimum(
+        [&](double t) {
+          nonlinear_problem q = pb;
+          q.tau0 = t;
+          return solve_elliptic_linear(q).cost;
+        },
+        360);
+    EXPECT_LE(d.cost, best * (1 + 1e-12)) << days;
+    EXPECT_LT(circular_distance(d.tau0, arg), 2 * pi / 360) << days;
+    EXPECT_DOUBLE_EQ(d.cost, d.solution.cost);
+    EXPECT_NEAR(d.cost, d.linear_cost, 1e-15 * d.cost);
+  }
+}
+
+// The nonlinear optimum: no grid point below it, the grid's best within a spacing of it, and a
+// local minimum (J higher at tau0 +- 1e-3). At 180 days the nonlinear minimum lies 0.17 rad from
+// the linear one, beyond the first Brent bracket (one scan spacing, 0.13 rad): the bracket moves.
+TEST(TransferDeparture, NonlinearOptimumIsTheBruteForceMinimum) {
+  for (double days : {90.0, 180.0}) {
+    const nonlinear_problem pb = mars_earth_days(days);
+    const auto d = nonlinear_departure(pb);
+    ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
+    auto cost = [&](double t) {
+      nonlinear_problem q = pb;
+      q.tau0 = t;
+      const auto s = solve_nonlinear(q);
+      EXPECT_EQ(s.summary.status, primer::solve::status::optimal) << t;
+      return s.cost;
+    };
+    constexpr int n = 48;
+    const auto [arg, best] = grid_minimum(cost, n);
+    std::printf("[ measured ] %.0f days: nonlinear tau0 = %.6f, J = %.10f in %d solves (linear "
+                "tau0 = %.6f, J = %.10f); grid of %d: tau0 = %.4f, J = %.10f\n",
+                days, d.tau0, d.cost, d.nonlinear_solves, d.linear_tau0, d.linear_cost, n, arg, best);
+    EXPECT_LE(d.cost, best * (1 + 1e-12)) << days;
+    EXPECT_LT(circular_distance(d.tau0, arg), 2 * pi / n) << days;
+    EXPECT_GT(cost(d.tau0 + 1e-3), d.cost);
+    EXPECT_GT(cost(d.tau0 - 1e-3), d.cost);
+    EXPECT_DOUBLE_EQ(d.solution.cost, d.cost);
+    EXPECT_GT(circular_distance(d.tau0, d.linear_tau0), 1e-3);  // the two optima differ
+  }
+}
+
+// Circle to coplanar circle: J does not depend on tau0 (rotational symmetry); the scan is flat
+// and the nonlinear model solves once.
+TEST(TransferDeparture, CoplanarCirclesAreFlat) {
+  nonlinear_problem pb;
+  pb.target_orbit.a = 1.05;
+  pb.T = 2.0;
+  const auto d = nonlinear_departure(pb);
+  ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
+  EXPECT_TRUE(d.flat);
+  EXPECT_EQ(d.nonlinear_solves, 1);
+  EXPECT_TRUE(near(d.cost, solve_nonlinear(pb).cost, 1e-9));
 }
 
 }  // namespace

@@ -272,8 +272,10 @@ TEST(NonlinearTransfer, OrbitTransferNeverCostsMoreThanARendezvous) {
 
 // The homotopy in the boundary conditions: from the initial orbit (a = 0 solves it) it reaches the
 // same Mars-Earth solution as Newton from the linear start; far from the linear regime (target
-// a = 3 a0, T = 4) the linear start leads to a stationary point that is a maximum along the
-// target orbit (d2J/dl2 < 0), which is rejected, and the homotopy gives the minimum; with
+// a = 2.5 a0, T = 6) the linear start leads to a stationary point that is a maximum along the
+// target orbit (d2J/dl2 < 0), which is rejected, and the homotopy gives the minimum (at a = 3,
+// T = 4, tau0 = 0.5, the case before the linear start's arrival point became the minimum of the
+// linear J along the target orbit, the start now leads to the minimum directly); with
 // compare_homotopy the cheaper of two local minima is kept (a = 1.5 a0, T = 8).
 TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
   const nonlinear_problem me = mars_earth(150.0, 3.0, true, false);
@@ -289,9 +291,11 @@ TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
 
   nonlinear_problem far;
   far.initial_orbit = {1.0, 0.05, 0.0, 0.0, 0.0};
-  far.target_orbit = {3.0, 0.2, 0.3, 1.0, 2.0};
-  far.T = 4.0;
-  far.tau0 = 0.5;
+  // The linear start's Newton ends at a stationary point that is not a minimum along the target
+  // orbit (measured d2J/dl2 = -0.084); the homotopy finds the minimum.
+  far.target_orbit = {2.5, 0.2, 0.3, 1.0, 2.0};
+  far.T = 6.0;
+  far.tau0 = 2.0;
   nonlinear_options direct;
   direct.allow_continuation = false;
   const auto d = solve_nonlinear(far, direct);
@@ -309,6 +313,7 @@ TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
 
   far.target_orbit.a = 1.5;
   far.T = 8.0;
+  far.tau0 = 0.5;
   nonlinear_options both;
   both.compare_homotopy = true;
   const auto first = solve_nonlinear(far), best = solve_nonlinear(far, both);

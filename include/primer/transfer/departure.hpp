@@ -13,6 +13,7 @@
 #include <functional>
 #include <vector>
 
+#include "primer/transfer/nonlinear.hpp"
 #include "primer/transfer/rotating_frame.hpp"
 
 namespace primer::transfer {
@@ -31,7 +32,8 @@ struct periodic_minimum {
   int local_minima = 0;  // local minima of the cyclic scan, each refined by Brent
   int evaluations = 0;
   bool flat = false;
-  std::vector<double> candidates;  // the refined local minima (arguments)
+  std::vector<double> candidates;        // the refined local minima (arguments)
+  std::vector<double> candidate_values;  // f at each
 };
 
 // Global minimum of a period-periodic f; throws primer::input_error for period <= 0 or fewer than
@@ -62,5 +64,56 @@ struct departure_options {
 departure_result optimal_departure(const rotating_frame_problem& pb,
                                    const departure_options& options = {},
                                    const lq_options& opt = {});
+
+// The optimal departure of a transfer between two orbits (nonlinear.hpp's problem), for the
+// Tschauner-Hempel model and for the nonlinear one. J(tau0) is 2 pi-periodic (tau0 the initial
+// orbit's mean anomaly; the target's phase, for a rendezvous, is fixed at tau = 0, so the
+// rendezvous J is periodic only when the body's mean motion is commensurate; the search is then
+// over one period of the initial orbit's tau0 all the same).
+//
+// Linear (elliptic_linear_departure): minimise_periodic on solve_elliptic_linear's J (no check
+// propagation), then solve_elliptic_linear at the optimum.
+//
+// Nonlinear (nonlinear_departure): each nonlinear J costs a shooting solve, so the linear J (the
+// same solve_elliptic_linear J) locates the candidates: minimise_periodic on it, then a nonlinear solve at the `candidates`
+// best of its local minima, then Brent's method on the nonlinear J (each evaluation a
+// solve_nonlinear) from every candidate whose nonlinear J is within refine_margin of the best, on
+// the bracket of one scan spacing either side; a minimum at a bracket end moves the bracket there
+// (at most 4 times). A failed nonlinear solve counts as J = +inf. Simplification: the nonlinear
+// minimum is taken to lie near a minimum of the linear J (the best `candidates` of them); a
+// nonlinear minimum with no linear one near it is not found.
+struct transfer_departure_options {
+  periodic_search_options search;  // the scan of the linear J
+  int candidates = 3;              // nonlinear: solves at the best linear minima, >= 1
+  double refine_margin = 0.05;     // nonlinear: refine candidates within this of the best J
+  int bits = 20;                   // nonlinear Brent: tau0 to about 2^(1 - bits)
+  nonlinear_options solver;  // the nonlinear solves
+};
+
+struct transfer_departure_result {
+  solve::summary summary;  // of the solution at tau0, with the search's evaluations
+  double tau0 = 0.0;       // the optimum, in [0, 2 pi)
+  double cost = 0.0;       // J there
+  double linear_tau0 = 0.0, linear_cost = 0.0;  // the linear J's global minimum
+  int local_minima = 0;                         // of the linear J's scan
+  int linear_evaluations = 0;                   // linear J evaluations
+  int nonlinear_solves = 0;                     // nonlinear: solve_nonlinear calls
+  bool flat = false;                            // the linear J independent of tau0
+  std::vector<double> candidates;        // nonlinear: the tau0 solved nonlinearly (linear minima)
+  std::vector<double> candidate_costs;   // their nonlinear J (+inf: failed)
+};
+
+struct elliptic_linear_departure_result : transfer_departure_result {
+  elliptic_linear_solution solution;
+};
+struct nonlinear_departure_result : transfer_departure_result {
+  nonlinear_solution solution;
+};
+
+// Both throw primer::input_error for bad input (pb.tau0 is ignored).
+elliptic_linear_departure_result elliptic_linear_departure(
+    const nonlinear_problem& pb, const transfer_departure_options& options = {});
+nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
+                                               const transfer_departure_options& options = {});
 
 }  // namespace primer::transfer

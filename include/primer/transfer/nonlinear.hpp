@@ -60,6 +60,7 @@
 #include "primer/solve/continuation.hpp"
 #include "primer/solve/nonlinear.hpp"
 #include "primer/solve/summary.hpp"
+#include "primer/transfer/lq.hpp"
 
 namespace primer::transfer {
 
@@ -130,18 +131,78 @@ struct nonlinear_options {
   // a local extremal, and far from the linear regime (long T, orbits far apart) the one the
   // linear start leads to need not be the cheapest (docs/VALIDATION.md).
   bool compare_homotopy = false;
-  // Orbit target: linear solves re-linearised about the arrival point they find (>= 1).
-  int linear_iterations = 3;
+  // Orbit target: at most this many Newton steps for the arrival point of the linear start
+  // (linear_start), which stop when a step is below linear_tolerance in mean longitude.
+  int linear_iterations = 20;
+  double linear_tolerance = 1e-10;
 };
 
-// The linear start of the shooting (also the linear theory's answer for comparison).
+// The linear start of the shooting: the Tschauner-Hempel equations about the initial orbit (the
+// dynamics linearised about O), solved exactly by the LQ engine, with the target mapped exactly
+// into O's rotating frame: x(tauf) = d = M_f (X - X_O(tauf)), M_f the Jacobian of the frame map at
+// O(tauf) (affine in the inertial state, so exact). Rendezvous: X is the body's state. Orbit: X(l)
+// is the target orbit's state at mean longitude l, and the start is the minimum over l of the
+// linear rendezvous J(l) = r^T W^-1 r / 2 (r = d(l) - Phi x0, W the Gramian, x0 = 0): a 72-point
+// scan of the target orbit, then Newton's method on dJ/dl = 0 with the exact derivatives (X'(l),
+// X''(l) of the Kepler flow; a Gauss-Newton step where J'' <= 0; steps halved until J falls),
+// until |dl| < linear_tolerance; the LQ engine's solve there, with D = M_f X'(l*), gives the
+// costate (its transversality condition, eq. 3.43, holds against the exact tangent). The exact
+// target geometry with first-order dynamics is not a consistent linear theory: its J is off the
+// nonlinear J by O(lambda) with a large coefficient at T >= pi (docs/ACCURACY.md); the linear
+// theory is solve_elliptic_linear below. As a start for the shooting it serves well.
 struct linear_start {
   solve::status status = solve::status::not_converged;
-  double cost = 0.0;              // J of the exact Tschauner-Hempel LQ solution, units of a0
-  vec6 p0 = vec6::Zero();         // its costate mapped to the inertial p(tau0) = (p_r, p_v)
+  std::string reason;
+  double cost = 0.0;               // J of this LQ solution, units of a0
+  vec6 p0 = vec6::Zero();          // its costate mapped to the inertial p(tau0) = (p_r, p_v)
   double arrival_longitude = 0.0;  // orbit: mean longitude of the arrival point it predicts
+  int arrival_iterations = 0;      // orbit: Newton steps
+  bool arrival_converged = true;   // orbit: the last step was below linear_tolerance
+  double arrival_curvature = 0.0;  // orbit: d2J/dl2 at the arrival point (> 0: a minimum)
 };
 linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt = {});
+
+// The exact linear theory of the transfer (issue 4, model 3; problem files `model:
+// elliptic_linear`): the Tschauner-Hempel equations about the initial orbit (exact in its
+// eccentricity), x(tau0) = 0, and terminal conditions first order in the separation of the orbits
+// and in the arrival angle, as the seed's eqs. 3.41-3.42 are (but without their truncation in
+// eps): with q the equinoctial elements (a, e sin w~, e cos w~, tan(i/2) sin raan, tan(i/2) cos
+// raan) and l the mean longitude,
+//     x(tauf) = M_f [dX/dq (q0, l_O) (q_target - q0) + X'(l_O) dl],
+// X(q, l) the orbit's state, l_O O's mean longitude at tauf, M_f the frame map at O(tauf); orbit:
+// dl free (its transversality condition eq. 3.43); rendezvous: dl = l_body - l_O (unwrapped to
+// within pi). dX/dq (q1 - q0) is the directional derivative, by the 5-point central difference
+// with step 1e-3 along the unit direction (truncation about 1e-13 relative). At e0 = 0 this is
+// the rotating-frame model exactly (Hill's equations, eqs. 3.40-3.42; eq. 3.75 for circles).
+// Simplification (the linear theory's): the separation enters to first order only, so the J is
+// not the J of the same linear dynamics to the exact target orbit (linear_start's), and differs
+// from the nonlinear J by O(separation).
+struct elliptic_linear_solution {
+  solve::summary summary;
+  transfer_target target = transfer_target::orbit;
+  double cost = 0.0;  // J, units of a0 (the nonlinear model's units)
+  double arrival_angle = 0.0;  // dl: the arrival point's mean longitude past O's (orbit: free)
+  // The check propagation of x' = A x + B B^T p, p' = -A^T p through the Tschauner-Hempel
+  // equations (lq.hpp): terminal miss, |D^T nu| / |nu| from the propagated p(tauf), the
+  // quadrature J against the algebraic one, and the reduced Gramian's condition number. The
+  // Hamiltonian is not conserved (A depends on tau): no H check.
+  double terminal_residual = 0.0;
+  double transversality_residual = 0.0;
+  double cost_residual = 0.0;
+  double gramian_condition = 1.0;
+  double arrival_mean_anomaly = 0.0;  // l_O + dl less the target's w~, wrapped to [0, 2 pi)
+  double arrival_true_anomaly = 0.0;  // on the target orbit
+  double delta_theta = 0.0;  // the linear arrival position's angle ahead of O(tauf) about h0
+  double tau0 = 0.0, tauf = 0.0;
+  // In O's rotating frame (i along-track, j radial, k = i x j; elliptic_linear.hpp), units a0,
+  // a0 n0 and a0 n0^2: x = (x, x', y, y', z, z'), u the thrust acceleration.
+  lq_solution<6, 3> lq;
+  [[nodiscard]] matrix<6> state(double tau) const { return lq.state(tau); }
+  [[nodiscard]] matrix<3> control(double tau) const { return lq.control(tau); }
+};
+// Never throws for numerical failure; throws primer::input_error for bad input. verify = false
+// skips the check propagation (J, dl and the arrival point only; no trajectory), for searches.
+elliptic_linear_solution solve_elliptic_linear(const nonlinear_problem& pb, bool verify = true);
 
 struct nonlinear_solution {
   solve::summary summary;
