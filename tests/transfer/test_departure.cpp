@@ -262,8 +262,8 @@ TEST(TransferDeparture, TschaunerHempelOptimumIsTheBruteForceMinimum) {
 }
 
 // The nonlinear optimum: no grid point below it, the grid's best within a spacing of it, and a
-// local minimum (J higher at tau0 +- 1e-3). At 180 days the nonlinear minimum lies 0.17 rad from
-// the linear one, beyond the first Brent bracket (one scan spacing, 0.13 rad): the bracket moves.
+// local minimum (J higher at tau0 +- 1e-3); it is not the linear optimum (measured 0.003 rad
+// away at 90 days, 0.008 rad at 180).
 TEST(TransferDeparture, NonlinearOptimumIsTheBruteForceMinimum) {
   for (double days : {90.0, 180.0}) {
     const nonlinear_problem pb = mars_earth_days(days);

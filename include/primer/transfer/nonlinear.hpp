@@ -40,7 +40,7 @@
 // (ode/variational.hpp). Start, no user
 // guess: the exact linear solution about the initial orbit (the Tschauner-Hempel model of
 // transfer/elliptic_linear.hpp solved by the LQ engine, terminal state mapped exactly into its
-// rotating frame; for `orbit` re-linearised about the arrival point it finds), its costate mapped
+// rotating frame; for `orbit` the minimum of that J along the target orbit, linear_start), its costate mapped
 // to the inertial one by p(tau0) = M(tau0)^T p_frame(tau0), M the Jacobian of the frame map
 // (rotation and frame rate) at tau0. No length scale enters: the linear model is homogeneous, so
 // expressed in units of a0 it gives the a0-unit costate directly (in the rotating-frame model's

@@ -5,6 +5,7 @@
 // Keys (docs/PROBLEM_FILES.md):
 //   problem: power_limited
 //   model: rotating_frame          eqs. 3.11-3.12 with the terminal conditions 3.40-3.42
+//          (or elements, elliptic_linear, nonlinear: docs/PROBLEM_FILES.md)
 //   expansion: exact               the exact LQ solution of those equations (no series in eps)
 //   T: number > 0                  transfer time in tau = n t of the initial orbit
 //   tau0: number | optimal         departure (mean anomaly of O); optimal: global minimum of J
