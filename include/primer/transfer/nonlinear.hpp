@@ -172,7 +172,7 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
 // X(q, l) the orbit's state, l_O O's mean longitude at tauf, M_f the frame map at O(tauf); orbit:
 // dl free (its transversality condition eq. 3.43); rendezvous: dl = l_body - l_O (unwrapped to
 // within pi). dX/dq (q1 - q0) is the directional derivative, by the 5-point central difference
-// with step 1e-3 along the unit direction (truncation about 1e-13 relative). At e0 = 0 this is
+// with step 1e-3 along the unit direction (eq. 3.75 is met to 5e-12 relative). At e0 = 0 this is
 // the rotating-frame model exactly (Hill's equations, eqs. 3.40-3.42; eq. 3.75 for circles).
 // Simplification (the linear theory's): the separation enters to first order only, so the J is
 // not the J of the same linear dynamics to the exact target orbit (linear_start's), and differs
