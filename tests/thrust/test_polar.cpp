@@ -1,14 +1,15 @@
 // The polar model in the PMP engine against the seed's equations written out by hand: the state
 // equations (3.7) with the steering (3.4), the adjoint equations printed at the end of section 3
 // and the mass multiplier's equation derived from (3.1)-(3.3), the switching function (3.5) and the
-// Hamiltonian (3.1). The engine's costate comes from automatic differentiation, so these are
-// independent.
+// Hamiltonian (3.1). The engine's costate comes from the model's hand-written adjoint_drift; that
+// and the engine's automatic differentiation of H are also checked against each other.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "primer/pmp/extremal.hpp"
+#include "primer/thrust/max_radius.hpp"
 #include "primer/thrust/polar.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
@@ -73,6 +74,49 @@ TEST(Polar, EngineRightHandSideIsEquations37And38) {
   }
   EXPECT_GT(on, trials / 5);
   EXPECT_GT(off, trials / 5);
+}
+
+// The hand-written d(p . f)/dx (polar_model::adjoint_drift) and dL0/dx (max_radius_model) against
+// forward AD of H with u held fixed.
+// max_radius_model's running cost without its hand-written gradient.
+struct no_gradient : polar_model {
+  double weight = 0.7;
+  template <class S>
+  S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
+    return -weight * x(polar::u_r);
+  }
+};
+
+template <class Model>
+void check_against_ad(const Model& model, std::mt19937_64& rng) {
+  const pmp::extremal_system<Model, pmp::ball_set<2>> sys(model, {pmp::scalar_law(0.0, 0.1405, 0.0, 0.0)},
+                                                          0.0);
+  std::uniform_real_distribution<double> U(-1, 1);
+  for (int k = 0; k < primer::test::trials(200, 20); ++k) {
+    const case_point p = random_point(rng);
+    const Eigen::Vector2d u(0.1 * U(rng), 0.1 * U(rng));
+    const double mag = u.norm();
+    const vec5 by_hand = model.adjoint_drift(0.0, p.x, p.l, u, mag);
+    vec5 by_ad = sys.hamiltonian_gradient_ad(0.0, p.x, p.l, u, mag);
+    if constexpr (requires { model.state_cost_gradient(0.0, p.x); })
+      by_ad += sys.state_cost_gradient(0.0, p.x);  // hamiltonian_gradient_ad subtracts dL0/dx
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(near(by_hand(i), by_ad(i), 1e-13, 1e-14)) << "component " << i;
+  }
+}
+
+TEST(Polar, AdjointDriftIsTheDerivativeOfTheHamiltonian) {
+  std::mt19937_64 rng(7);
+  polar_model polar;
+  polar.c = 1.8758;
+  check_against_ad(polar, rng);
+  max_radius_model mr;
+  mr.weight = 0.7;
+  check_against_ad(mr, rng);
+  // dL0/dx by hand against the engine's AD of state_cost.
+  const pmp::extremal_system<no_gradient, pmp::ball_set<2>> plain({}, {pmp::scalar_law(0.0, 0.1, 0.0, 0.0)}, 0.0);
+  const vec5 x = random_point(rng).x;
+  const vec5 g = plain.state_cost_gradient(0.0, x), h = mr.state_cost_gradient(0.0, x);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(g(i), h(i));
 }
 
 // Section 3, last paragraph: with the primer vector zero, (lambda_r, lambda_theta, lambda_u_r,

@@ -10,6 +10,14 @@
 // and optionally
 //   template <class S> Eigen::Matrix<S, n, 1> norm_input(const S& t, const Eigen::Matrix<S, n, 1>& x) const;
 //   template <class S> S state_cost(const S& t, const Eigen::Matrix<S, n, 1>& x) const;
+// and, to replace the automatic differentiation of the costate equations by hand-written
+// derivatives (the Jacobian of the extremal flow is then first-order AD instead of nested AD),
+//   template <class S> Eigen::Matrix<S, n, 1> adjoint_drift(const S& t, const Eigen::Matrix<S, n, 1>& x,
+//       const Eigen::Matrix<S, n, 1>& p, const Eigen::Matrix<S, m, 1>& u, const S& magnitude) const;
+//       // d/dx [p . f(t, x, u)] with u and |u| = magnitude held fixed
+//   template <class S> Eigen::Matrix<S, n, 1> state_cost_gradient(const S& t, const Eigen::Matrix<S, n, 1>& x) const;
+//       // dL0/dx (only with state_cost; without it L0 is differentiated by AD)
+// Each is checked against the AD of H by the model's tests.
 // so that the dynamics are  x' = f0(t, x) + G(t, x) u + g(t, x) |u|  (g only with a ball set) and
 // the running cost is  L = w_t + L0(t, x) + cost(u), with w_t the time weight (1 for
 // time-optimal problems) and cost(u) from the control set (control_law.hpp).
@@ -49,6 +57,13 @@ template <class P, class S, int N>
 concept has_state_cost = requires(const P& p, const S& t, const mat<S, N>& x) { p.state_cost(t, x); };
 template <class P, class S, int N>
 concept has_norm_input = requires(const P& p, const S& t, const mat<S, N>& x) { p.norm_input(t, x); };
+template <class P, class S, int N, int M>
+concept has_adjoint_drift = requires(const P& p, const S& t, const mat<S, N>& x, const mat<S, M>& u) {
+  p.adjoint_drift(t, x, x, u, t);
+};
+template <class P, class S, int N>
+concept has_state_cost_gradient =
+    requires(const P& p, const S& t, const mat<S, N>& x) { p.state_cost_gradient(t, x); };
 
 inline constexpr int radix = scalar_law::max_pieces;
 
@@ -208,7 +223,23 @@ class extremal_system {
     mat<S, n> f = m_problem.drift(t, x) + m_problem.input(t, x) * u;
     if constexpr (is_ball && detail::has_norm_input<Problem, S, n>) f += m_problem.norm_input(t, x) * mag;
     dz.template head<n>() = f;
-    // -dH/dx with u fixed: forward AD over x in the scalar type T = AD<S>.
+    if constexpr (detail::has_adjoint_drift<Problem, S, n, m>) {
+      // -dH/dx with u fixed, from the problem's own derivatives.
+      dz.template tail<n>() = -m_problem.adjoint_drift(t, x, p, u, mag);
+      if constexpr (detail::has_state_cost<Problem, S, n>) dz.template tail<n>() += state_cost_gradient(t, x);
+      return dz;
+    } else {
+      dz.template tail<n>() = -hamiltonian_gradient_ad(t, x, p, u, mag);
+      return dz;
+    }
+  }
+
+  // dH/dx with u fixed by forward AD over x in the scalar type T = AD<S> (the costate equations
+  // of a problem without adjoint_drift; kept public so that a model's hand-written derivatives
+  // can be tested against it).
+  template <class S>
+  mat<S, n> hamiltonian_gradient_ad(const S& t, const mat<S, n>& x, const mat<S, n>& p, const mat<S, m>& u,
+                                    const S& mag) const {
     using T = Eigen::AutoDiffScalar<mat<S, n>>;
     mat<T, n> xt;
     for (int k = 0; k < n; ++k) {
@@ -224,8 +255,23 @@ class extremal_system {
     T hx = detail::lift<T>(S(0.0));
     for (int k = 0; k < n; ++k) hx += detail::lift<T>(p(k)) * ft(k);
     if constexpr (detail::has_state_cost<Problem, T, n>) hx -= m_problem.state_cost(tt, xt);
-    dz.template tail<n>() = -hx.derivatives();
-    return dz;
+    return hx.derivatives();
+  }
+
+  // dL0/dx: the problem's state_cost_gradient, else forward AD of state_cost.
+  template <class S>
+  mat<S, n> state_cost_gradient(const S& t, const mat<S, n>& x) const {
+    if constexpr (detail::has_state_cost_gradient<Problem, S, n>) {
+      return m_problem.state_cost_gradient(t, x);
+    } else {
+      using T = Eigen::AutoDiffScalar<mat<S, n>>;
+      mat<T, n> xt;
+      for (int k = 0; k < n; ++k) {
+        xt(k).value() = x(k);
+        xt(k).derivatives() = mat<S, n>::Unit(k);
+      }
+      return m_problem.state_cost(detail::lift<T>(t), xt).derivatives();
+    }
   }
 
   // The Hamiltonian in a mode.

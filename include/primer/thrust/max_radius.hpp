@@ -55,6 +55,12 @@ struct max_radius_model : polar_model {
   S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
     return -weight * x(polar::u_r);
   }
+  template <class S>
+  Eigen::Matrix<S, 5, 1> state_cost_gradient(const S&, const Eigen::Matrix<S, 5, 1>&) const {
+    Eigen::Matrix<S, 5, 1> g = Eigen::Matrix<S, 5, 1>::Zero();
+    g(polar::u_r) = S(-weight);
+    return g;
+  }
 };
 
 struct max_radius_options {

@@ -82,6 +82,33 @@ struct polar_model {
     g(polar::mu) = x(polar::mu) * x(polar::mu) / c;
     return g;
   }
+  // d/dx [p . f(x, u)] for fixed u and |u| (f the right-hand side (3.7) above), so that the adjoint
+  // system (3.8), p' = -dH/dq, is the engine's without automatic differentiation:
+  //   dH/dr = -lambda_theta u_theta / r^2 + lambda_u_r (2 / r^3 - u_theta^2 / r^2)
+  //           + lambda_u_theta u_r u_theta / r^2,   dH/dtheta = 0,
+  //   dH/du_r = lambda_r - lambda_u_theta u_theta / r,
+  //   dH/du_theta = lambda_theta / r + 2 lambda_u_r u_theta / r - lambda_u_theta u_r / r,
+  //   dH/dmu = lambda_u_r u_1 + lambda_u_theta u_2 + 2 lambda_mu mu |u| / c.
+  // Tested against the AD of H (tests/thrust/test_polar.cpp).
+  template <class S>
+  Eigen::Matrix<S, 5, 1> adjoint_drift(const S&, const Eigen::Matrix<S, 5, 1>& x,
+                                       const Eigen::Matrix<S, 5, 1>& p,
+                                       const Eigen::Matrix<S, 2, 1>& u, const S& magnitude) const {
+    const S& r = x(polar::r);
+    const S& ur = x(polar::u_r);
+    const S& ut = x(polar::u_theta);
+    const S ir = 1.0 / r;
+    const S ir2 = ir * ir;
+    Eigen::Matrix<S, 5, 1> d;
+    d(polar::r) = ir2 * (-p(polar::theta) * ut + p(polar::u_r) * (2.0 * ir - ut * ut) +
+                         p(polar::u_theta) * ur * ut);
+    d(polar::theta) = S(0.0);
+    d(polar::u_r) = p(polar::r) - p(polar::u_theta) * ut * ir;
+    d(polar::u_theta) = ir * (p(polar::theta) + 2.0 * p(polar::u_r) * ut - p(polar::u_theta) * ur);
+    d(polar::mu) = p(polar::u_r) * u(0) + p(polar::u_theta) * u(1) +
+                   2.0 * p(polar::mu) * x(polar::mu) * magnitude / c;
+    return d;
+  }
 };
 
 // The seed's Hamiltonian pieces at a point (x, lambda) of the polar formulation, for checks and
