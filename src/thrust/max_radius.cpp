@@ -55,22 +55,36 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   using shooter = solve::shooting<system, typename Case::terminal>;
   typename Case::model model;
   model.c = problem.engine.c;
-  ode::hybrid_options prop;
-  prop.ode.rtol = prop.ode.atol = 1e-13;
-  prop.max_switches = 50;
-  prop.max_step_fraction = 1.0 / 32;
+  // Two propagation settings. The Newton stages shoot at rtol 1e-8 (10 RKF78 steps on Bryson and
+  // Ho's data instead of 34 at 1e-13), with the step left free: their root is that of the 1e-8
+  // discretisation, within about 1e-8 of the true one, and they only make the guess of the
+  // refinement. The refinement and the solution's evidence use 1e-14 with steps limited to 1/32 of
+  // the span, so that the evidence propagation sees a coast if there is one (a switch of the
+  // saturating eps > 0 start law missed between two steps only changes the guess; a coast missed
+  // by the bang-bang Newton stage shows in the final checks, which sample Hbar_1 eight times per
+  // step of the 1e-14 propagation).
+  ode::hybrid_options tight;
+  tight.ode.rtol = tight.ode.atol = 1e-14;
+  tight.max_switches = 50;
+  tight.max_step_fraction = 1.0 / 32;
+  ode::hybrid_options loose = tight;
+  loose.ode.rtol = loose.ode.atol = 1e-8;
+  ode::hybrid_options loose_free = loose;
+  loose_free.max_step_fraction = 0.0;
   solve::boundary_data<n> bc;
   bc.tf = problem.tf;
   bc.x0 = Case::departure(problem.r0);
-  auto make = [&](double eps) {
+  auto make = [&](double eps, const ode::hybrid_options& prop) {
     const system sys(model, {pmp::scalar_law(0.0, problem.engine.a, 0.0, eps, "thrust")}, 0.0);
     return shooter(sys, typename Case::terminal{}, bc, prop);
   };
-  // Homotopy steps to 1e-10, the final bang-bang shooting to 1e-12 (the issue asks 1e-10).
+  // Newton stages to 1e-9 on the 1e-8 discretisation; the refinement to 1e-11 at 1e-14 (the issue
+  // asks 1e-10). At 1e-13 the residual itself jitters by about 2e-11 from one iterate to the next
+  // (the step sequence changes), at 1e-14 by about 1e-12 (measured on Bryson and Ho's data).
   solve::nonlinear_options nl;
-  nl.tolerance = 1e-10;
-  solve::nonlinear_options nl_final;
-  nl_final.tolerance = 1e-12;
+  nl.tolerance = 1e-9;
+  solve::nonlinear_options nl_tight;
+  nl_tight.tolerance = 1e-11;
   max_radius_solution out;
   out.formulation = Case::kind;
   solve::summary& sum = out.summary;
@@ -84,11 +98,11 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   Eigen::Matrix<double, n, 1> p0;
   {
     // The adjoint of the running cost along the uncontrolled circle, from p(t_f) = 0.
-    const shooter sh = make(1.0);  // piece 0 (engine off) does not depend on eps
+    const shooter sh = make(1.0, loose);  // piece 0 (engine off) does not depend on eps
     Eigen::Matrix<double, 2 * n, 1> zf = Eigen::Matrix<double, 2 * n, 1>::Zero();
     zf.template head<n>() = bc.x0;
     zf(polar::theta) = problem.tf / std::pow(problem.r0, 1.5);  // theta is index 1 in both
-    ode::options o = prop.ode;
+    ode::options o = loose.ode;  // a guess
     auto rhs = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z,
                    Eigen::Matrix<double, 2 * n, 1>& dz) {
       dz = sh.system().rhs(0, t, z);  // piece 0: engine off
@@ -101,7 +115,7 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   double eps0 = 0.0;
   solve::nonlinear_result r0;
   for (const double eps : {10.0, 100.0, 1000.0}) {
-    const shooter first = make(eps);
+    const shooter first = make(eps, loose_free);
     r0 = first.solve(first.complete_guess(p0, {}, problem.tf), nl);
     sum.iterations += r0.iterations;
     sum.evaluations += r0.evaluations;
@@ -114,14 +128,13 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
         std::string("small-thrust start (eps = 10, 100, 1000): ") + solve::to_string(r0.status));
   out.stages.push_back("small-thrust start eps = " + format_number(eps0) + ": " +
                        std::to_string(r0.iterations) + " iterations");
-  const shooter fin = make(0.0);
+  const shooter fin = make(0.0, loose_free);
   auto accepted = [](const solve::nonlinear_result& r) {
-    // Below 1e-12 the dogleg may stop on rounding (no_progress); the residual test below decides.
-    return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-11;
+    return r.status == solve::nonlinear_status::converged;
   };
   // First the bang-bang law straight from the small-thrust solution (its costate already steers
   // close to the optimum); when that fails, the homotopy in eps.
-  solve::nonlinear_options direct_budget = nl_final;
+  solve::nonlinear_options direct_budget = nl;
   direct_budget.max_iterations = 15;
   solve::nonlinear_result rf;
   if (options.direct_start) {
@@ -135,7 +148,7 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   } else {
     auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
     auto at = [&](double lambda, const Eigen::VectorXd& guess) {
-      auto r = make(eps_of(lambda)).solve(guess, nl);
+      auto r = make(eps_of(lambda), loose).solve(guess, nl);
       sum.iterations += r.iterations;
       sum.evaluations += r.evaluations;
       return r;
@@ -147,19 +160,56 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
                     "throttle homotopy stopped at eps = " + format_number(eps_of(c.lambda)));
     out.stages.push_back("throttle homotopy eps " + format_number(eps0) +
                          " -> 1e-6: " + std::to_string(c.steps) + " steps");
-    rf = fin.solve(c.y, nl_final);
+    rf = fin.solve(c.y, nl);
     sum.iterations += rf.iterations;
     sum.evaluations += rf.evaluations;
-    if (!accepted(rf))
-      return finish(
-          solve::status::not_converged,
-          std::string("bang-bang throttle from eps = 1e-6: ") + solve::to_string(rf.status));
-    out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations");
+    // The 1e-8 discretisation's residual jitters with its step sequence (longer transfers: about
+    // 1e-8); when the dogleg stalls on it, the refinement at 1e-14 starts from its best iterate.
+    out.stages.push_back("bang-bang throttle: " + std::to_string(rf.iterations) + " iterations" +
+                         (accepted(rf) ? "" : std::string(", ") + solve::to_string(rf.status) +
+                                                  " at |F| = " + format_number(rf.residual_norm)));
   }
-  const Eigen::VectorXd y = rf.y;
-  Eigen::VectorXd F;
-  fin.residual(y, F, nullptr);
-  out.extremal = fin.evaluate(y);
+  // Refinement at 1e-14: chord iterations with the Jacobian of the 1e-8 discretisation at its root
+  // (which differs from the 1e-14 one by about 1e-8: on Bryson and Ho's data the first iteration
+  // takes |F| from 9e-7 to 2e-12); Powell's hybrid method at 1e-14, from the best iterate, if they
+  // stall.
+  const shooter exact = make(0.0, tight);
+  Eigen::VectorXd y = rf.y;
+  Eigen::VectorXd F, F_loose;
+  Eigen::MatrixXd J;
+  bool refined = false;
+  if (fin.residual(y, F_loose, &J)) {
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(J);
+    ++sum.iterations;
+    ++sum.evaluations;
+    double norm = std::numeric_limits<double>::infinity();
+    Eigen::VectorXd best = y;
+    for (int k = 0; k < 4 && exact.residual(y, F, nullptr); ++k) {
+      ++sum.evaluations;
+      const double next = F.norm();
+      if (next <= nl_tight.tolerance) {
+        refined = true;
+        break;
+      }
+      if (!(next < 0.5 * norm)) break;
+      norm = next;
+      best = y;
+      y -= lu.solve(F);
+    }
+    if (!refined) y = best;
+  }
+  if (!refined) {
+    const auto rt = exact.solve(y, nl_tight);
+    sum.iterations += rt.iterations;
+    sum.evaluations += rt.evaluations;
+    y = rt.y;
+    F = rt.residual;
+    out.stages.push_back("refinement at rtol 1e-14 by Powell's hybrid method: " +
+                         std::to_string(rt.iterations) + " iterations");
+  } else {
+    out.stages.push_back("refinement at rtol 1e-14 by chord iterations");
+  }
+  out.extremal = exact.evaluate(y);
   sum.residual_norm = F.norm();
   sum.hamiltonian_drift = out.extremal.hamiltonian_drift;
   sum.max_condition_violation = out.extremal.max_condition_violation;

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -247,8 +248,16 @@ TEST(OrbitTransfer, FeasibleNeighboursBurnLonger) {
         return Eigen::Vector3d(x(polar::r) - rb, x(polar::u_r), x(polar::u_theta) - 1 / std::sqrt(rb));
       };
       Eigen::Vector3d v(t_opt[1], t_opt[2], t_opt[3]);
+      // The best iterate is kept: below about 1e-8 the miss jitters with the flight's event
+      // location and the finite-difference steps no longer converge monotonically.
+      Eigen::Vector3d best = v;
+      double best_miss = std::numeric_limits<double>::infinity();
       for (int it = 0; it < 8; ++it) {
         const Eigen::Vector3d m = miss(v);
+        if (m.norm() < best_miss) {
+          best_miss = m.norm();
+          best = v;
+        }
         if (m.norm() < 1e-10) break;
         Eigen::Matrix3d J;
         for (int j = 0; j < 3; ++j) {
@@ -258,6 +267,7 @@ TEST(OrbitTransfer, FeasibleNeighboursBurnLonger) {
         }
         v -= J.partialPivLu().solve(m);
       }
+      v = best;
       ASSERT_LT(miss(v).norm(), 1e-8) << which << " " << delta;
       const double burn = v(0) + v(2) - v(1);
       std::printf("bump %g on burn %d: burn time +%.3e\n", delta, which + 1, burn - burn_opt);

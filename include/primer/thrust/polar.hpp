@@ -18,8 +18,8 @@
 // p . f = H0 + sigma |u| with the primer vector s = G^T p = mu (lambda_u_r, lambda_u_theta) and the
 // engine switching function sigma = |s| + p . g = mu (lambda + mu lambda_mu / c) = mu Hbar_1,
 // eq. (3.5); the ball set's maximiser is the thrust along the primer vector, eq. (3.4), and full
-// thrust when Hbar_1 > 0, cutoff when Hbar_1 < 0, eq. (3.6). The costate equations (3.8) are the
-// engine's forward automatic differentiation of H; lambda_theta and H are constants (3.9).
+// thrust when Hbar_1 > 0, cutoff when Hbar_1 < 0, eq. (3.6). The costate equations (3.8): -dH/dq by
+// hand (adjoint_drift below, tested against the engine's AD); lambda_theta, H constant (3.9).
 //
 // Planar: the state layout and the terminal functions name their components, so a 3-D model
 // (r, two angles, three velocity components) can sit beside this one without changing the engine.
