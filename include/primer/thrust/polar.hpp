@@ -18,8 +18,8 @@
 // p . f = H0 + sigma |u| with the primer vector s = G^T p = mu (lambda_u_r, lambda_u_theta) and the
 // engine switching function sigma = |s| + p . g = mu (lambda + mu lambda_mu / c) = mu Hbar_1,
 // eq. (3.5); the ball set's maximiser is the thrust along the primer vector, eq. (3.4), and full
-// thrust when Hbar_1 > 0, cutoff when Hbar_1 < 0, eq. (3.6). The costate equations (3.8) are the
-// engine's forward automatic differentiation of H; lambda_theta and H are constants (3.9).
+// thrust when Hbar_1 > 0, cutoff when Hbar_1 < 0, eq. (3.6). The costate equations (3.8): -dH/dq by
+// hand (adjoint_drift below, tested against the engine's AD); lambda_theta, H constant (3.9).
 //
 // Planar: the state layout and the terminal functions name their components, so a 3-D model
 // (r, two angles, three velocity components) can sit beside this one without changing the engine.
@@ -81,6 +81,33 @@ struct polar_model {
     Eigen::Matrix<S, 5, 1> g = Eigen::Matrix<S, 5, 1>::Zero();
     g(polar::mu) = x(polar::mu) * x(polar::mu) / c;
     return g;
+  }
+  // d/dx [p . f(x, u)] for fixed u and |u| (f the right-hand side (3.7) above), so that the adjoint
+  // system (3.8), p' = -dH/dq, is the engine's without automatic differentiation:
+  //   dH/dr = -lambda_theta u_theta / r^2 + lambda_u_r (2 / r^3 - u_theta^2 / r^2)
+  //           + lambda_u_theta u_r u_theta / r^2,   dH/dtheta = 0,
+  //   dH/du_r = lambda_r - lambda_u_theta u_theta / r,
+  //   dH/du_theta = lambda_theta / r + 2 lambda_u_r u_theta / r - lambda_u_theta u_r / r,
+  //   dH/dmu = lambda_u_r u_1 + lambda_u_theta u_2 + 2 lambda_mu mu |u| / c.
+  // Tested against the AD of H (tests/thrust/test_polar.cpp).
+  template <class S>
+  Eigen::Matrix<S, 5, 1> adjoint_drift(const S&, const Eigen::Matrix<S, 5, 1>& x,
+                                       const Eigen::Matrix<S, 5, 1>& p,
+                                       const Eigen::Matrix<S, 2, 1>& u, const S& magnitude) const {
+    const S& r = x(polar::r);
+    const S& ur = x(polar::u_r);
+    const S& ut = x(polar::u_theta);
+    const S ir = 1.0 / r;
+    const S ir2 = ir * ir;
+    Eigen::Matrix<S, 5, 1> d;
+    d(polar::r) = ir2 * (-p(polar::theta) * ut + p(polar::u_r) * (2.0 * ir - ut * ut) +
+                         p(polar::u_theta) * ur * ut);
+    d(polar::theta) = S(0.0);
+    d(polar::u_r) = p(polar::r) - p(polar::u_theta) * ut * ir;
+    d(polar::u_theta) = ir * (p(polar::theta) + 2.0 * p(polar::u_r) * ut - p(polar::u_theta) * ur);
+    d(polar::mu) = p(polar::u_r) * u(0) + p(polar::u_theta) * u(1) +
+                   2.0 * p(polar::mu) * x(polar::mu) * magnitude / c;
+    return d;
   }
 };
 
