@@ -1,7 +1,7 @@
 # primer: the two set-up commands of a fresh machine.
 #   make demo   install missing Debian packages, build Release into build/, run `build/primer demo`
 #   make test   the same, then the whole test suite (ctest)
-# CI (.ci/run) also runs `make test-sanitize`: the suite once more under ASan + UBSan.
+# `make test-sanitize`: the suite once more under ASan + UBSan (not in CI for now: .ci/run says why).
 .PHONY: demo test deps build test-sanitize bench
 
 PACKAGES := cmake make g++ libeigen3-dev libboost-dev libyaml-cpp-dev nlohmann-json3-dev \
