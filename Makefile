@@ -37,9 +37,10 @@ test: build
 # The suite once more under AddressSanitizer + UndefinedBehaviorSanitizer, with a twentieth of the
 # randomised trials (PRIMER_TEST_SCALE). Built at -O0 without debug information: with -g the
 # template-heavy sources take 4 times longer to compile. It takes much longer than the Release
-# suite (its tests alone 27 min on 2 cores, session 5), so CI runs it after `make test`.
+# suite (its tests alone 27 min on 2 cores, session 5); CI ran it after `make test` until session 6
+# (.ci/run says why it is out for now).
 # Left out under the sanitizers: the three command-line tests that solve every example again
-# (the demo and the example sweeps: about 8 min of the 27 under ASan, session 5); each example's
+# (the demo and the example sweeps; the first two took 221 s and 229 s under ASan in session 5); each example's
 # solver is a library test here, and the command-line paths have their own, smaller tests.
 SANITIZE_EXCLUDE := Cli\.DemoWritesTheReport|Cli\.EveryAttitudeExampleSolves|CliOrbits\.EveryTransferAndThrustExampleSolves
 test-sanitize: deps
