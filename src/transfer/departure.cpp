@@ -10,6 +10,16 @@
 
 namespace primer::transfer {
 
+namespace {
+
+// a reduced to [0, period).
+double wrap(double a, double period) {
+  const double w = std::fmod(a, period);
+  return w < 0.0 ? w + period : w;
+}
+
+}  // namespace
+
 periodic_minimum minimise_periodic(const std::function<double(double)>& f, double period,
                                    const periodic_search_options& opt) {
   require_finite("minimise_periodic", "period", period);
@@ -30,25 +40,21 @@ periodic_minimum minimise_periodic(const std::function<double(double)>& f, doubl
     out.flat = true;
     return out;
   }
-  auto wrap = [period](double a) {
-    const double w = std::fmod(a, period);
-    return w < 0.0 ? w + period : w;
-  };
   for (int i = 0; i < s; ++i) {
     const double prev = v[(i + s - 1) % s], next = v[(i + 1) % s];
     if (!(v[i] <= prev && v[i] < next)) continue;
     ++out.local_minima;
     std::uintmax_t iters = 100;
     const double centre = i * h;
-    auto shifted = [&](double t) { return f(wrap(t)); };
+    auto shifted = [&](double t) { return f(wrap(t, period)); };
     const auto m =
         boost::math::tools::brent_find_minima(shifted, centre - h, centre + h, opt.bits, iters);
     out.evaluations += static_cast<int>(iters);
-    out.candidates.push_back(wrap(m.first));
+    out.candidates.push_back(wrap(m.first, period));
     out.candidate_values.push_back(m.second);
     if (m.second < out.value) {
       out.value = m.second;
-      out.argument = wrap(m.first);
+      out.argument = wrap(m.first, period);
     }
   }
   return out;
@@ -161,14 +167,10 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
   nonlinear_departure_result res;
   const periodic_minimum m = linear_search(pb, o, res);
   constexpr double inf = std::numeric_limits<double>::infinity();
-  auto wrap = [](double a) {
-    const double w = std::fmod(a, two_pi);
-    return w < 0.0 ? w + two_pi : w;
-  };
   nonlinear_problem trial = pb;
   std::optional<nonlinear_solution> best;
   auto solve_at = [&](double tau0) {
-    trial.tau0 = wrap(tau0);
+    trial.tau0 = wrap(tau0, two_pi);
     nonlinear_solution s = solve_nonlinear(trial, o.solver);
     ++res.nonlinear_solves;
     const bool ok = s.summary.status == solve::status::optimal;
