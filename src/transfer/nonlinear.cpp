@@ -360,8 +360,9 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
   lq_options lo;
   lo.verify = false;
   const bool orbit = c.kind == transfer_target::orbit;
-  // The first solve: the body's state, or the target orbit's point in the direction of O(tauf).
-  double l = c.l_body;
+  // The first solve (for Phi and W; an orbit's arrival point is then chosen below): the body's
+  // state, or the target orbit's point at O's mean longitude.
+  double l = orbit ? c.l_o : c.l_body;
   // Orbit: a scan of the target orbit in true anomaly (no Kepler equation), r and v from its
   // perifocal directions P, Q: mean longitudes and states of its points.
   constexpr int scan = 72;
@@ -373,19 +374,11 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
     };
     const vec3 P = at(0.0), Q = at(0.5 * pi);
     const double p = t.a * (1.0 - t.e * t.e), vs = 1.0 / std::sqrt(p);
-    const vec3 ro = c.o_f.head<3>().normalized();
-    double best = -2.0;
     for (int k = 0; k < scan; ++k) {
       const double nu = two_pi * k / scan, cn = std::cos(nu), sn = std::sin(nu);
       vec6 x;
       x << p / (1.0 + t.e * cn) * (cn * P + sn * Q), vs * (-sn * P + (t.e + cn) * Q);
-      const double lk = c.w_target + orbit::mean_from_true(nu, t.e);
-      points.emplace_back(lk, x);
-      const double cosine = x.head<3>().normalized().dot(ro);
-      if (cosine > best) {
-        best = cosine;
-        l = lk;
-      }
+      points.emplace_back(c.w_target + orbit::mean_from_true(nu, t.e), x);
     }
   }
   set_target(c, mf, l, q);
