@@ -3,7 +3,7 @@ per eps0 the largest lambda up to which |J_linear / J_nonlinear - 1| <= 1 % at e
 from the smallest lambda (- : not even at the smallest), and the status counts."""
 import csv, os, sys
 
-MODELS = ["tschauner_hempel", "rotating_frame_exact", "rotating_frame_seed", "elements"]
+MODELS = ["elliptic_linear", "tschauner_hempel", "rotating_frame_exact", "rotating_frame_seed", "elements"]
 here = sys.argv[1]
 for grid, title in [("small", "lambda in [0.001, 0.05], eps0 in [0, 0.1]"),
                     ("full", "lambda in [0.001, 0.5], eps0 in [0, 0.4]")]:

@@ -290,6 +290,37 @@ TEST(EllipticLinearTransfer, CirclesAreEq375PlusEq356) {
   }
 }
 
+// Whole revolutions (T = 2 pi, 4 pi), a change of the semi-major axis alone (same e, same apse
+// line, coplanar), arrival point free: to first order the cost is Delta-a^2 / (2 W_aa) when the
+// Gramian's cross terms between a and the other elements vanish over whole periods, with
+// W_aa = int |da/dv|^2 dt = int (2 a^2 v / mu)^2 dt = 4 a^4 T <v^2> / mu^2 and the time average
+// <v^2> = mu / a of every Kepler orbit (virial theorem): W_aa = 4 T (a0 = mu = 1), so
+// J = lambda^2 / (8 T), whatever e0 and tau0. It is eq. 3.75 at T = 2 n pi (sin T = 0), which the
+// seed's theory reaches only to first order in eps (its J^1 vanishes at T = 2 n pi, sec. 3.5a).
+// Off whole periods the same transfer depends on e0 and tau0 (checked, so that the equality above
+// is not the model ignoring e0).
+TEST(EllipticLinearTransfer, WholeRevolutionsChangeTheSemiMajorAxisAtTheCircularCostForAnyEccentricity) {
+  const double lambda = 0.05;
+  for (const double e0 : {0.2, 0.6}) {
+    for (const double tau0 : {0.0, 1.3}) {
+      for (const double T : {two_pi, 2 * two_pi, 5.0}) {
+        nonlinear_problem pb;
+        pb.initial_orbit = {1.0, e0, 0.0, 0.0, 0.0};
+        pb.target_orbit = {1.0 + lambda, e0, 0.0, 0.0, 0.0};
+        pb.T = T;
+        pb.tau0 = tau0;
+        const elliptic_linear_solution s = solve_elliptic_linear(pb);
+        ASSERT_EQ(s.summary.status, primer::solve::status::optimal) << s.summary.reason;
+        const double whole = lambda * lambda / (8 * T);
+        if (T == 5.0)
+          EXPECT_GT(std::abs(s.cost / eq_3_75(lambda, T) - 1), 1e-3) << "e0 = " << e0 << ", tau0 = " << tau0;
+        else
+          EXPECT_TRUE(primer::test::near(s.cost, whole, 1e-9)) << "e0 = " << e0 << ", tau0 = " << tau0 << ", T = " << T;
+      }
+    }
+  }
+}
+
 // Ellipses (e0 = 0.3, 0.7, through perigee, non-coplanar): the J and arrival angle of the
 // first-order target computed here with the Gramian integrated from a(tau) (not the closed form);
 // a rendezvous likewise (dl: the body's mean longitude at tauf past O's).
