@@ -24,7 +24,8 @@ constexpr double pi = 3.141592653589793;
 constexpr const char* context = "power_limited";
 const std::vector<std::string> accepted_keys = {
     "problem", "model",  "expansion",    "T",            "tau0",   "lambda", "eps0",   "E",     "omega_f",
-    "i_f",     "Omega_f", "target",      "initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"};
+    "i_f",     "Omega_f", "target",      "initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase",
+    "units",   "T_seconds"};
 // Model nonlinear: the seed's parameters, an alternative to initial_orbit and target_orbit.
 constexpr const char* seed_parameter_keys[] = {"lambda", "eps0", "E", "omega_f", "i_f", "Omega_f"};
 const char* seed_units = "tau = n t of the initial orbit (tau = 0 at its perigee); lengths in its semilatus rectum l; "
@@ -294,8 +295,12 @@ io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, doubl
 struct transfer_input {
   nonlinear_problem pb;
   const body_elements* from = nullptr;  // with bodies: the initial body
-  double a0_si = 0.0;                   // with bodies: its semimajor axis, m
+  bool si = false;                      // bodies, or `units: SI` with the orbits by elements
+  double a0_si = 0.0;                   // SI: the initial orbit's semimajor axis, m
+  double mu_si = 0.0;                   // SI: the gravitational parameter, m^3/s^2
   std::optional<double> tau0;
+  // SI: seconds per unit of tau = n0 t.
+  [[nodiscard]] double seconds_per_tau() const { return std::sqrt(a0_si * a0_si * a0_si / mu_si); }
 };
 
 transfer_input read_transfer(const io::json& doc, io::key_reader& keys, transfer_target target,
@@ -317,7 +322,9 @@ transfer_input read_transfer(const io::json& doc, io::key_reader& keys, transfer
     in.from = &body_by_name(b[0].get<std::string>(), "bodies[0]");
     const body_elements& to = body_by_name(b[1].get<std::string>(), "bodies[1]");
     const orbit_elements e0 = in.from->elements(), e1 = to.elements();
+    in.si = true;
     in.a0_si = e0.a;
+    in.mu_si = mu_sun;
     pb.initial_orbit = e0;
     pb.target_orbit = e1;
     // Lengths in a0, time tau = n0 t: the field's mu is then 1.
@@ -348,15 +355,41 @@ transfer_input read_transfer(const io::json& doc, io::key_reader& keys, transfer
     keys.ignore("target_orbit");
     pb.initial_orbit = read_elements(doc, "initial_orbit");
     pb.target_orbit = read_elements(doc, "target_orbit");
+    // `units: SI`: lengths in m, mu in m^3/s^2 (required), durations also in days or seconds, and
+    // J_SI reported; the problem is then solved in a0 and tau = n0 t as with bodies (mu = 1).
+    in.si = keys.choice("units", {"normalised", "SI"}, "normalised") == "SI";
+    if (in.si && !keys.has("mu"))
+      throw_input_error(context, "mu", "given with units: SI (the gravitational parameter in m^3/s^2, e.g. "
+                        "1.32712440018e20 for the Sun)", "nothing");
     pb.mu = keys.number("mu", 1e-300, inf, 1.0);
+    if (in.si) {
+      in.a0_si = pb.initial_orbit.a;
+      in.mu_si = pb.mu;
+      pb.target_orbit.a /= in.a0_si;
+      pb.initial_orbit.a = 1.0;
+      pb.mu = 1.0;
+    }
   }
-  if (keys.has("T_days")) {
-    if (!bodies) throw_input_error(context, "T_days", "used with bodies only (T is in tau otherwise)", "a value");
-    if (keys.has("T")) throw_input_error(context, "T", "absent when T_days is given", "both");
-    pb.T = days_to_tau(keys.number("T_days", 1e-6, 1e6), *in.from);
+  only_with(keys, "units", !bodies && !seed_keys, "orbits given by elements (bodies are in SI already)");
+  const int durations = keys.has("T") + keys.has("T_days") + keys.has("T_seconds");
+  if (durations > 1)
+    throw_input_error(context, keys.has("T") ? "T" : "T_days", "the only duration given (one of T, T_days, T_seconds)",
+                      "more than one");
+  if (keys.has("T_days") || keys.has("T_seconds")) {
+    const std::string key = keys.has("T_days") ? "T_days" : "T_seconds";
+    if (!in.si)
+      throw_input_error(context, key, "used with bodies or units: SI only (T is in tau = n0 t otherwise)", "a value");
+    const double seconds = key == "T_days" ? 86400.0 * keys.number("T_days", 1e-6, 1e6)
+                                           : keys.number("T_seconds", 1e-6, 1e11);
+    pb.T = seconds / in.seconds_per_tau();
+    if (!(pb.T >= 1e-6 && pb.T <= 1e4))
+      throw_input_error(context, key, "a duration of 1e-6 to 1e4 in tau = n0 t (n0 the initial mean motion, " +
+                        format_number(in.seconds_per_tau()) + " s per unit)", format_number(pb.T) + " in tau");
   } else {
     pb.T = keys.number("T", 1e-6, 1e4);
   }
+  keys.ignore("T_days");  // set to null by --set (has() is false then): not an unknown key
+  keys.ignore("T_seconds");
   in.tau0 = read_tau0(keys, doc);
   pb.tau0 = in.tau0.value_or(0.0);
   only_with(keys, "target_phase", target == transfer_target::rendezvous, "target: rendezvous");
@@ -373,8 +406,15 @@ void transfer_fields(const transfer_input& in, double tau0, const transfer_depar
   r.fields["T"] = in.pb.T;
   r.fields["units"] = in.from ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
                                 "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"
+                      : in.si ? "SI input: lengths in the initial orbit's a0, tau = n0 t from its perigee; J "
+                                "dimensionless, J_SI in kW/kg (eq. 3.79 with the given mu and a0)"
                               : "lengths in the initial orbit's a, tau = n0 t from its perigee; J dimensionless";
-  if (in.from) r.fields["T_days"] = tau_to_days(in.pb.T, *in.from);
+  if (in.si) {
+    r.fields["T_days"] = in.pb.T * in.seconds_per_tau() / 86400.0;
+    r.fields["T_seconds"] = in.pb.T * in.seconds_per_tau();
+    r.fields["a0_m"] = in.a0_si;
+    r.fields["mu_si"] = in.mu_si;
+  }
   if (d)
     r.fields["departure"] = {{"local_minima", d->local_minima},
                              {"evaluations", d->linear_evaluations},
@@ -412,7 +452,7 @@ io::report elliptic_linear_report(const io::json& doc, io::key_reader& keys, tra
   const linear_start exact = solve_linear_start(at);
   r.fields["exact_target_cost"] = exact.status == solve::status::optimal ? io::json(exact.cost) : io::json(nullptr);
   r.fields["arrival_angle"] = s.arrival_angle;
-  if (in.from) r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, in.a0_si);
+  if (in.si) r.fields["J_SI"] = cost_kw_per_kg(s.cost, in.mu_si, in.a0_si);
   r.fields["delta_theta"] = s.delta_theta;
   r.fields["arrival_mean_anomaly"] = s.arrival_mean_anomaly;
   r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
@@ -451,7 +491,7 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
       pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN());
   r.fields["stages"] = s.stages;
   if (!record(r, sum, s.cost)) return r;
-  if (in.from) r.fields["J_SI"] = cost_kw_per_kg(s.cost, mu_sun, in.a0_si);
+  if (in.si) r.fields["J_SI"] = cost_kw_per_kg(s.cost, in.mu_si, in.a0_si);
   r.fields["delta_theta"] = s.delta_theta;
   r.fields["arrival_mean_anomaly"] = s.arrival_mean_anomaly;
   r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
@@ -505,7 +545,7 @@ io::report solve_file(const io::json& doc) {
     r.fields.update({{"model", model}, {"target", target_name}});
     return r;
   }
-  for (const char* k : {"initial_orbit", "target_orbit", "mu", "bodies", "T_days", "target_phase"})
+  for (const char* k : {"initial_orbit", "target_orbit", "mu", "bodies", "T_days", "T_seconds", "units", "target_phase"})
     only_with(keys, k, false, "models nonlinear and elliptic_linear");
   const double T = keys.number("T", 1e-6, 1e4);
   const std::optional<double> tau0 = read_tau0(keys, doc);

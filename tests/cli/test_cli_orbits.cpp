@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "support/cli.hpp"
+#include "support/tolerance.hpp"
 
 namespace {
 
@@ -117,6 +118,30 @@ TEST(CliOrbits, MarsEarthIsSolvedWithItsCostInKilowattsPerKilogram) {
   const double mu = 1.32712440018e20, a0 = 1.5237 * 1.495978707e11;
   EXPECT_NEAR(j["J_SI"].get<double>(), std::pow(mu, 1.5) * std::pow(a0, -2.5) * j["cost"].get<double>() * 1e-3, 1e-12);
   EXPECT_LT(j["pmp_checks"]["terminal_residual"].get<double>(), 1e-9);
+}
+
+// `units: SI`: the orbits by elements in metres with the Sun's mu (examples/transfer/mars_earth_si.yaml)
+// are the built-in bodies' transfer: the same J, J_SI (eq. 3.79 written out here with a0 in m) and
+// T; T_seconds is T_days times 86400; a kilometre-scaled copy (a / 1000, mu / 1e9) is the same J
+// in tau (the problem is scale-free) with J_SI scaled by mu^(3/2) a0^(-5/2).
+TEST(CliOrbits, SiInputsAreTheBodiesTransfer) {
+  const json b = solve(example("transfer", "mars_earth_nonlinear.yaml"));
+  const json s = solve(example("transfer", "mars_earth_si.yaml"));
+  ASSERT_EQ(b["status"], "optimal");
+  ASSERT_EQ(s["status"], "optimal");
+  EXPECT_TRUE(primer::test::near(s["cost"].get<double>(), b["cost"].get<double>(), 1e-12));
+  EXPECT_TRUE(primer::test::near(s["T"].get<double>(), b["T"].get<double>(), 1e-14));
+  const double mu = 1.32712440018e20, a0 = 1.5237 * 1.495978707e11;
+  EXPECT_TRUE(primer::test::near(s["J_SI"].get<double>(), std::pow(mu, 1.5) * std::pow(a0, -2.5) * s["cost"].get<double>() * 1e-3, 1e-12));
+  EXPECT_TRUE(primer::test::near(s["T_days"].get<double>(), 90.0, 1e-14));
+  EXPECT_TRUE(primer::test::near(s["T_seconds"].get<double>(), 90.0 * 86400.0, 1e-14));
+  const json t = solve(example("transfer", "mars_earth_si.yaml") + " --set T_days=null --set T_seconds=7776000");
+  ASSERT_EQ(t["status"], "optimal") << t.dump();
+  EXPECT_TRUE(primer::test::near(t["cost"].get<double>(), s["cost"].get<double>(), 1e-12));
+  // In tau = n0 t the period of Mars' orbit is 2 pi: T_days of one Martian year, by Kepler's third law here.
+  const double year_days = 2 * pi * std::sqrt(a0 * a0 * a0 / mu) / 86400.0;
+  const json y = solve(example("transfer", "mars_earth_si.yaml") + " --set T_days=" + std::to_string(year_days));
+  EXPECT_TRUE(primer::test::near(y["T"].get<double>(), 2 * pi, 1e-6)) << y.dump();
 }
 
 // The exact optimum is never worse than the seed's departure rule, evaluated by the same model.
@@ -313,6 +338,12 @@ TEST(CliOrbits, BadInputsNameTheField) {
       {el + " --set 'target_orbit={a: 1.2}'", "target_orbit"},
       {el + " --set bodies=[mars]", "bodies"},
       {nl + " --set mu=2", "mu"},
+      {nl + " --set units=SI", "units"},
+      {example("transfer", "mars_earth_si.yaml") + " --set mu=null", "mu"},
+      {example("transfer", "mars_earth_si.yaml") + " --set units=imperial", "units"},
+      {example("transfer", "mars_earth_si.yaml") + " --set T_days=1e9", "T_days"},
+      {example("transfer", "mars_earth_si.yaml") + " --set T_seconds=100", "T_days"},
+      {example("transfer", "mars_earth_si.yaml") + " --set units=normalised --set T_days=null --set T_seconds=9", "T_seconds"},
       {pl + " --set T_days=90", "T_days"},
       {pl + " --set target=rendezvous", "target"},
       {pl + " --set model=elements --set expansion=seed", "expansion"},
