@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "primer/error.hpp"
+#include "primer/orbit/kepler.hpp"
 #include "primer/transfer/bodies.hpp"
 #include "primer/transfer/closed_forms.hpp"
 #include "primer/transfer/departure.hpp"
@@ -403,6 +404,12 @@ transfer_input read_transfer(const io::json& doc, io::key_reader& keys, transfer
 void transfer_fields(const transfer_input& in, double tau0, const transfer_departure_result* d, io::report& r) {
   r.fields["tau0"] = tau0;
   r.fields["tau0_given"] = in.tau0.has_value();
+  // Where on the initial orbit the transfer departs: its true anomaly, and its angle from the
+  // ascending node (argument of latitude; on an equatorial orbit from the x axis, raan = 0).
+  const orbit_elements& o = in.pb.initial_orbit;
+  const double f0 = orbit::true_from_mean(tau0, o.e);
+  r.fields["departure_true_anomaly"] = f0;
+  r.fields["departure_argument_of_latitude"] = std::fmod(std::fmod(o.argp + f0, 2 * pi) + 2 * pi, 2 * pi);
   r.fields["T"] = in.pb.T;
   r.fields["units"] = in.from ? "lengths in the initial orbit's a0, tau = n0 t from its perihelion; J dimensionless, "
                                 "J_SI in kW/kg (eq. 3.79 with the IAU Sun and AU)"

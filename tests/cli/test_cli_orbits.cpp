@@ -142,6 +142,14 @@ TEST(CliOrbits, SiInputsAreTheBodiesTransfer) {
   const double year_days = 2 * pi * std::sqrt(a0 * a0 * a0 / mu) / 86400.0;
   const json y = solve(example("transfer", "mars_earth_si.yaml") + " --set T_days=" + std::to_string(year_days));
   EXPECT_TRUE(primer::test::near(y["T"].get<double>(), 2 * pi, 1e-6)) << y.dump();
+  // The departure point: at tau0 = 0 the perihelion (argument of latitude = omega), and at
+  // tau0 = 1 the true anomaly whose eccentric anomaly meets Kepler's equation, checked here.
+  EXPECT_NEAR(s["departure_true_anomaly"].get<double>(), 0.0, 1e-15);
+  EXPECT_NEAR(s["departure_argument_of_latitude"].get<double>(), (335.3 - 49.2) * pi / 180, 1e-12);
+  const json k = solve(example("transfer", "mars_earth_si.yaml") + " --set tau0=1");
+  const double e = 0.0934, f = k["departure_true_anomaly"].get<double>();
+  const double E = 2 * std::atan(std::sqrt((1 - e) / (1 + e)) * std::tan(f / 2));
+  EXPECT_NEAR(E - e * std::sin(E), 1.0, 1e-12);
 }
 
 // The exact optimum is never worse than the seed's departure rule, evaluated by the same model.
