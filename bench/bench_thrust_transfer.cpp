@@ -3,6 +3,8 @@
 // transfer, its closed-form primer, bang-bang shooting with the burns found from the switching
 // events). Target: <= 20 ms per solve. Counters: burns found, delta-v, and the solve's own
 // breakdown (Newton iterations, shooting evaluations).
+// Arguments: (closed-form coasts 1 / integrated 0, duration free 0 / fixed at 5.0 1): the speed-up
+// of jumping the coasts in closed form (thrust/coast_jump.hpp) inside the shooting.
 #include <benchmark/benchmark.h>
 
 #include "primer/thrust/orbit_transfer.hpp"
@@ -16,6 +18,8 @@ void bm_thrust_coast_thrust(benchmark::State& state) {
   p.engine = {0.1, 1.0};
   p.initial_orbit = orbit_spec::circle(1.0);
   p.target_orbit = orbit_spec::circle(1.5);
+  p.closed_form_coasts = state.range(0) != 0;
+  if (state.range(1) != 0) p.duration = 5.0;
   orbit_transfer_solution s;
   for (auto _ : state) {
     s = solve_orbit_transfer(p);
@@ -27,6 +31,12 @@ void bm_thrust_coast_thrust(benchmark::State& state) {
   state.counters["evaluations"] = s.summary.evaluations;
   state.counters["optimal"] = s.summary.status == primer::solve::status::optimal ? 1 : 0;
 }
-BENCHMARK(bm_thrust_coast_thrust)->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_thrust_coast_thrust)
+    ->ArgNames({"closed_form", "fixed_duration"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "primer/error.hpp"
 #include "primer/ode/hybrid.hpp"
+#include "primer/thrust/coast_jump.hpp"
 #include "primer/solve/continuation.hpp"
 #include "primer/solve/nonlinear.hpp"
 
@@ -280,7 +281,8 @@ class transfer_shooting {
     if (!(za(polar::r) > 0)) return false;
     ode::hybrid_options opt = m_prop;
     opt.stm = J != nullptr;
-    const auto out = ode::propagate(m_sys, m_sys.mode_at(0.0, za), 0.0, za, t_f, opt);
+    const auto out = ode::propagate(coast_jumping<system>(m_sys, m_pb.closed_form_coasts), m_sys.mode_at(0.0, za), 0.0,
+                                    za, t_f, opt);
     if (out.status != ode::status::completed) {
       // A trial step of the dogleg that spends the whole mass (mu -> infinity) or falls into the
       // centre: a large residual makes the trust region reject it and shrink, where a failed
@@ -402,7 +404,32 @@ double start_thrust(const orbit_transfer_problem& pb) {
 
 }  // namespace
 
+namespace {
+orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem);
+}  // namespace
+
+// With closed-form coasts first; when that solve fails, again with the coasts integrated. The two
+// Newton paths see the same equations but differ in rounding where a relight grazes the threshold
+// (crossing rates ~1e-5 at a = 1 turn integration errors of 1e-12 into 1e-8 in the residual): at
+// a = 1 between the circles 1 and 1.5 the jumped path stalls at that floor where the integrated one
+// meets its tolerance (measured; tests/thrust/test_coast_jump.cpp).
 orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem) {
+  orbit_transfer_solution s = solve_with_start(problem);
+  if (!problem.closed_form_coasts || s.summary.status == solve::status::optimal || s.summary.status == solve::status::infeasible)
+    return s;
+  orbit_transfer_problem integrated = problem;
+  integrated.closed_form_coasts = false;
+  orbit_transfer_solution t = solve_with_start(integrated);
+  t.stages.insert(t.stages.begin(), "with closed-form coasts: " + std::string(solve::to_string(s.summary.status)) +
+                                        " (" + s.summary.reason + "); solved again with the coasts integrated");
+  t.summary.iterations += s.summary.iterations;
+  t.summary.evaluations += s.summary.evaluations;
+  t.summary.wall_time += s.summary.wall_time;
+  return t;
+}
+
+namespace {
+orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem) {
   problem.validate();
   const auto start = std::chrono::steady_clock::now();
   orbit_transfer_solution out;
@@ -598,6 +625,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
                   "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");
   return finish(solve::status::optimal, "indirect shooting from the impulsive two-burn start");
 }
+}  // namespace
 
 std::vector<high_thrust_row> high_thrust_table(const orbit_transfer_problem& problem,
                                                const std::vector<double>& a_values) {

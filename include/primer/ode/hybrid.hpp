@@ -17,7 +17,18 @@
 //   Phi+ = (I + (f+ - f-) (dg/dx)^T / (dg/dx . f- + dg/dt)) Phi-.
 // The denominator is the rate at which g crosses zero; its magnitude is reported with each switch
 // (a value near zero means a grazing, ill-conditioned switch).
+//
+// Closed-form segments (optional). A system may also provide
+//   std::optional<closed_segment<N>> closed_form(int m, double t, const vec<N>& x, double t1,
+//                                                bool stm) const;
+// the flow of mode m from (t, x) up to the first guard of m that falls through zero, or to t1:
+// the end time and state, the guard (-1 when t1 is reached) and, when stm is set, the flow's
+// state-transition matrix at that fixed end time (the saltation at the switch is applied here, as
+// after an integrated segment). std::nullopt where it has none: the segment is then integrated.
+// Segments with keep_trajectory set are always integrated (they need the dense output).
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +45,15 @@ struct mode_switch {
   int guard = 0;
   vec<N> x;
   double crossing_rate = 0.0;  // dg/dt along the arriving flow at the switch
+};
+
+// The flow of one mode in closed form (see the header).
+template <int N>
+struct closed_segment {
+  double t = 0.0;
+  vec<N> x;
+  int fired = -1;  // the guard that fell at t; -1: t1 reached
+  Eigen::Matrix<double, N, N> stm = Eigen::Matrix<double, N, N>::Identity();
 };
 
 // A stretch of constant mode, with its dense output.
@@ -66,6 +86,7 @@ struct hybrid_outcome {
   std::vector<hybrid_segment<N>> segments;  // filled when keep_trajectory
   std::int64_t accepted_steps = 0;
   std::int64_t rhs_evaluations = 0;
+  int closed_form_segments = 0;  // segments taken from the system's closed_form (not integrated)
 
   // The state at time t from the kept segments (keep_trajectory must have been set).
   [[nodiscard]] vec<N> state(double t) const {
@@ -114,7 +135,18 @@ hybrid_outcome<Sys::dim> propagate(const Sys& sys, int mode, double t0,
     const auto f = detail::mode_rhs(sys, mode);
     int fired = -1;
     ode::status st;
-    if (opt.stm) {
+    std::optional<closed_segment<N>> closed;
+    if constexpr (requires { sys.closed_form(mode, t, x, t1, opt.stm); }) {
+      if (!opt.keep_trajectory) closed = sys.closed_form(mode, t, x, t1, opt.stm);
+    }
+    if (closed) {
+      ++res.closed_form_segments;
+      t = closed->t;
+      x = closed->x;
+      if (opt.stm) phi = closed->stm * phi;
+      fired = closed->fired;
+      st = fired >= 0 ? status::event : status::completed;
+    } else if (opt.stm) {
       std::vector<event<M>> events;
       for (int j = 0; j < ng; ++j)
         events.push_back({[&sys, mode, j](double tt, const vec<M>& y) {

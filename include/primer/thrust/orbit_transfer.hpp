@@ -102,6 +102,10 @@ struct orbit_transfer_problem {
   std::optional<departure_state> initial_state;
   std::optional<double> duration;     // t(b) - t(a), free when unset (> 0)
   std::optional<double> polar_angle;  // theta(b) - theta(a), free when unset (> 0)
+  // A solver setting rather than part of the problem: the shooting's Newton propagations jump the
+  // coasts in closed form (thrust/coast_jump.hpp); false integrates them (the benchmark's
+  // comparison). The evidence propagation of the solution is integrated either way.
+  bool closed_form_coasts = true;
   // Throws primer::input_error naming the field, the allowed range and the value.
   void validate() const;
 };
