@@ -492,8 +492,12 @@ io::report wheels_all_report(const six_axis_options& o, const std::vector<double
     closed_loop_options cl;
     cl.sample_period = o.sample_period;
     cl.plant = po;
-    const auto res = closed_loop_wheels_time_optimal(plant, x0, cl);
-    record_outcome(r, res.summary, res.time);
+    // The energy loop runs on past T to remove the plant's miss.
+    if (energy) cl.max_time = std::max(cl.max_time, 2.0 * o.T);
+    const auto res = energy ? closed_loop_wheels_min_energy(plant, x0, o.T, cl)
+                            : closed_loop_wheels_time_optimal(plant, x0, cl);
+    if (energy) r.fields["time_optimal_fallbacks"] = res.time_optimal_fallbacks;
+    record_outcome(r, res.summary, energy ? res.energy : res.time);
     closed_loop_fields(r, res, o.sample_period, true);
     return r;
   }
@@ -574,9 +578,6 @@ io::report solve_file(const io::json& doc) {
       o.c = c;
       o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
       o.loop = keys.choice("loop", {"open", "closed"}, "open");
-      if (o.loop == "closed" && crit != "time")
-        throw input_error("loop", "attitude: actuator: wheels takes loop: closed with criterion: time only (the "
-                                  "minimum-energy loop is not built), got criterion: " + crit);
       o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
       if (meth != "closed_form" || model != "exact")
         throw input_error("method", "attitude: actuator: wheels, axes: all uses the exact linear solvers (method: "

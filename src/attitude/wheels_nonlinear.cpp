@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <unsupported/Eigen/AutoDiff>
 
@@ -58,6 +59,18 @@ std::vector<jet_arc> merge_wheel_axes(const roll_yaw_solution& ry, const wheels_
   }
   return arcs;
 }
+
+// The value of a bang-bang roll/yaw control at tau (inside an arc; the last arc beyond the end).
+Eigen::Vector2d arc_value(const std::vector<jets_arc>& arcs, double tau) {
+  for (const auto& a : arcs) {
+    if (tau < a.duration) return a.u;
+    tau -= a.duration;
+  }
+  return arcs.empty() ? Eigen::Vector2d::Zero() : arcs.back().u;
+}
+
+// Below this remaining time the energy solvers are not asked (their T range starts at 1e-6).
+constexpr double min_energy_horizon = 1e-6;
 
 }  // namespace
 
@@ -131,11 +144,11 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, cons
   const bool circular = plant.body.orbit.model == orbit_rate_model::circular;
   wheeled_linear_plant lin;
   if (!nonlinear && circular) lin = linearise(plant, 0.0);
-  using vec10 = Eigen::Matrix<double, 10, 1>;
+  using vec11 = Eigen::Matrix<double, 11, 1>;
   wheeled_response res;
-  vec10 s = vec10::Zero();  // (z, energy)
+  vec11 s = vec11::Zero();  // (z, energy, fuel)
   s.head<9>() = z0;
-  auto record = [&](double t, const vec10& v) {
+  auto record = [&](double t, const vec11& v) {
     res.trajectory.tau.push_back(t);
     res.trajectory.x.push_back(v.head<6>());
     res.wheel_speeds.push_back(v.segment<3>(6));
@@ -143,7 +156,7 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, cons
   record(tau0, s);
   double t = tau0;
   for (std::size_t j = 0; j + 1 < br.size(); ++j) {
-    auto rhs = [&](double tt, const vec10& v, vec10& dv) {
+    auto rhs = [&](double tt, const vec11& v, vec11& dv) {
       const Eigen::Vector3d u = program.voltage(tt - tau0, j);
       const vec9 z = v.head<9>();
       if (nonlinear) {
@@ -154,10 +167,11 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, cons
       }
       // Eq. (2.20) normalised: the motors' input power u (u + y).
       dv(9) = u.dot(u + z.tail<3>());
+      dv(10) = u.cwiseAbs().sum();
     };
-    ode::dense_trajectory<10> dense;
+    ode::dense_trajectory<11> dense;
     const bool sample = options.sample_step > 0.0;
-    const auto out = ode::integrate<10>(rhs, t, s, tau0 + br[j + 1], options.integration, {}, sample ? &dense : nullptr);
+    const auto out = ode::integrate<11>(rhs, t, s, tau0 + br[j + 1], options.integration, {}, sample ? &dense : nullptr);
     res.steps += out.accepted_steps;
     if (out.status != ode::status::completed) {
       res.status = out.status;
@@ -175,6 +189,7 @@ wheeled_response apply_open_loop(const wheeled_body& plant, const vec9& z0, cons
   res.final_time = t;
   res.z_final = s.head<9>();
   res.energy = s(9);
+  res.fuel = s(10);
   res.miss = s.head<6>().norm();
   return res;
 }
@@ -238,6 +253,162 @@ linear_time_optimal wheels_linear_time_optimal(const wheeled_body& plant, const 
   out.settling_time = std::max(ry.settling_time, p.settling_time);
   out.fuel = detail::fuel_of(out.arcs);
   return out;
+}
+
+wheel_voltage_program truncate(const wheel_voltage_program& program, double span) {
+  if (program.breaks.empty() || span >= program.breaks.back()) return program;
+  wheel_voltage_program out;
+  out.voltage = program.voltage;
+  for (double b : program.breaks)
+    if (b < span) out.breaks.push_back(b);
+  if (span > 0.0) out.breaks.push_back(span);
+  return out;
+}
+
+wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec9& z, double tau, double T) {
+  plant.validate();
+  for (int i = 0; i < 9; ++i) require_finite(context, "z[" + std::to_string(i) + "]", z(i));
+  require_finite(context, "T", T);
+  const double k = plant.k, c = plant.body.orbit.at(tau).rate;
+  const Eigen::Vector3d b = body_rates_of(z, c, k);
+  const Eigen::Vector4d xry = z.head<4>();
+  const bool horizon = T > min_energy_horizon;
+  wheels_energy_plan out;
+  // Why an axis fell back; an infeasible energy solve is the plan's `infeasible`.
+  auto fell_back = [&](const char* axis, const solve::summary& e) {
+    ++out.time_optimal_fallbacks;
+    std::string why = horizon ? e.reason : "T - tau = " + format_number(T) + " <= " + format_number(min_energy_horizon);
+    if (horizon && e.status == solve::status::infeasible) {
+      out.infeasible = true;
+      if (out.infeasible_reason.empty()) out.infeasible_reason = std::string(axis) + ": " + e.reason;
+    }
+    out.fallback_reasons.push_back(std::string(axis) + ": " + why);
+  };
+
+  // Roll/yaw (eq. 2.4 with b of the wheel speeds): eq. (2.21) over T, or time-optimal.
+  std::optional<wheels_energy_solution> ry_e;
+  std::optional<roll_yaw_solution> ry_t;
+  solve::summary ry_sum;
+  ry_sum.status = solve::status::optimal;
+  ry_sum.reason = "at rest";
+  std::string ry_mode = "rest";
+  double ry_end = 0.0;
+  if (!xry.isZero(0.0)) {
+    if (horizon) {
+      auto e = wheels_min_energy_from_state(xry, T, k, c, roll_yaw_model::exact, Eigen::Vector2d(b.head<2>()));
+      if (e.summary.status == solve::status::optimal) {
+        ry_sum = e.summary;
+        ry_mode = e.mode;
+        ry_end = T;
+        out.linear_energy += e.energy;
+        out.switch_times[0] = e.switch_times[0];
+        out.switch_times[1] = e.switch_times[1];
+        ry_e = std::move(e);
+      } else {
+        fell_back("roll/yaw", e.summary);
+      }
+    } else {
+      fell_back("roll/yaw", {});
+    }
+    if (!ry_e) {
+      ry_t = wheels_time_optimal(xry, k, c, roll_yaw_model::exact, Eigen::Vector2d(b.head<2>()));
+      ry_sum = ry_t->summary;
+      ry_mode = "time-optimal " + ry_t->mode;
+      ry_end = ry_t->settling_time;
+      out.switch_times[0] = ry_t->switch_times[0];
+      out.switch_times[1] = ry_t->switch_times[1];
+    }
+  }
+  // Pitch (eq. 2.5 with b3 = x6 + y3 / k).
+  std::optional<wheels_pitch_solution> p_e, p_t;
+  solve::summary p_sum;
+  p_sum.status = solve::status::optimal;
+  p_sum.reason = "at rest";
+  std::string p_mode = "rest";
+  double p_end = 0.0;
+  if (z(4) != 0.0 || z(5) != 0.0) {
+    if (horizon) {
+      auto e = wheels_pitch_energy_optimal(z(4), z(5), T, k, wheels_model::exact, b(2));
+      if (e.summary.status == solve::status::optimal) {
+        p_sum = e.summary;
+        p_mode = e.mode;
+        p_end = T;
+        out.linear_energy += e.energy;
+        out.switch_times[2] = e.switch_times;
+        p_e = std::move(e);
+      } else {
+        fell_back("pitch", e.summary);
+      }
+    } else {
+      fell_back("pitch", {});
+    }
+    if (!p_e) {
+      p_t = wheels_pitch_time_optimal(z(4), z(5), k, wheels_model::exact, b(2));
+      p_sum = p_t->summary;
+      p_mode = "time-optimal " + p_t->mode;
+      p_end = p_t->settling_time;
+      out.switch_times[2] = p_t->switch_times;
+    }
+  }
+  out.summary = combine_axes(ry_sum, p_sum);
+  if (out.summary.status != solve::status::optimal) return out;
+  out.mode = ry_mode + " / " + p_mode;
+  out.duration = std::max(ry_end, p_end);
+  auto cuts = out.switch_times;
+  cuts[0].push_back(ry_end);
+  cuts[2].push_back(p_end);
+  out.program.breaks = merged_breaks(cuts, out.duration);
+  if (out.duration == 0.0) out.program.breaks = {0.0};
+  // The energy controls are continuous in tau; a bang-bang fallback is read at the middle of the
+  // piece (its switches are breaks); after its end an axis holds u = -k b (zero motor torque).
+  const std::vector<double> br = out.program.breaks;
+  out.program.voltage = [=](double t, std::size_t j) {
+    const double mid = j + 1 < br.size() ? 0.5 * (br[j] + br[j + 1]) : t;
+    Eigen::Vector3d u = -k * b;
+    if (mid < ry_end) u.head<2>() = ry_e ? wheels_energy_control(*ry_e, k, c, t) : arc_value(ry_t->arcs, mid);
+    if (mid < p_end) u(2) = p_e ? p_e->control(t) : p_t->control(mid);
+    return u;
+  };
+  return out;
+}
+
+closed_loop_result closed_loop_wheels_min_energy(const wheeled_body& plant, const vec6& x0, double T,
+                                                 const closed_loop_options& options) {
+  if (!(T > 0.0) || !std::isfinite(T)) throw_input_error(context, "T", "a finite settling time > 0", T);
+  plant.validate();
+  options.validate();
+  if (!(options.max_time > T))
+    throw_input_error(context, "max_time", "> T = " + format_number(T) + " (the loop runs on past T to remove the "
+                                           "plant's miss)", options.max_time);
+  vec9 z0 = vec9::Zero();
+  z0.head<6>() = x0;
+  int fallbacks = 0;
+  bool infeasible = false;
+  using program = wheel_voltage_program;
+  auto res = detail::receding_horizon_plans(
+      z0, options, "wheels minimum-energy",
+      [&](const vec9& z, double tau) {
+        wheels_energy_plan plan = wheels_linear_min_energy(plant, z, tau, T - tau);
+        fallbacks += plan.time_optimal_fallbacks;
+        detail::loop_plan<program> out{plan.summary, plan.duration, plan.duration, std::move(plan.program)};
+        // T below an axis's minimum settling time at the start: the problem has no solution.
+        if (tau == 0.0 && plan.infeasible) {
+          infeasible = true;
+          out.summary.status = solve::status::infeasible;
+          out.summary.reason = plan.infeasible_reason;
+        }
+        return out;
+      },
+      [&](const vec9& z, const program& control, double span, double tau) -> std::optional<detail::plant_piece<vec9>> {
+        if (!(span > 0.0)) return std::nullopt;
+        const wheeled_response r = apply_open_loop(plant, z, truncate(control, span), options.plant, tau);
+        auto piece = detail::piece_of(r, r.z_final, r.energy);
+        piece.fuel = r.fuel;
+        return piece;
+      });
+  res.time_optimal_fallbacks = fallbacks;
+  if (infeasible) res.summary.status = solve::status::infeasible;
+  return res;
 }
 
 closed_loop_result closed_loop_wheels_time_optimal(const wheeled_body& plant, const vec6& x0,

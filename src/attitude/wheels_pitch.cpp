@@ -354,14 +354,14 @@ extremal_run run_pattern(const energy_extremal& ex, const Eigen::Vector2d& x0, d
   return r;
 }
 
-// The non-saturating solution (eqs. 2.27-2.29, general b3): x6 = b3 + d0 tau - (p5 / 4) tau^2
-// with x6(T) = 0 and x5(T) = 0.
-std::array<double, 2> unsaturated_costate(double x5, double b, double T) {
-  // b + d0 T - p5 T^2 / 4 = 0,   x5 + b T + d0 T^2 / 2 - p5 T^3 / 12 = 0.
+// The non-saturating solution (eqs. 2.27-2.29, general b3 and wheel speed y0 = x6 - b3):
+// x6 = x6^0 + d0 tau - (p5 / 4) tau^2 with x6(T) = 0 and x5(T) = 0 (b3 drops out of both).
+std::array<double, 2> unsaturated_costate(double x5, double x6, double b, double k, double T) {
+  // x6 + d0 T - p5 T^2 / 4 = 0,   x5 + x6 T + d0 T^2 / 2 - p5 T^3 / 12 = 0.
   Eigen::Matrix2d M;
   M << T, -T * T / 4, T * T / 2, -T * T * T / 12;
-  const Eigen::Vector2d sol = M.partialPivLu().solve(Eigen::Vector2d(-b, -x5 - b * T));
-  return {sol(1), 2.0 * sol(0)};  // p5, p6(0) = 2 y'(0) (y(0) = 0)
+  const Eigen::Vector2d sol = M.partialPivLu().solve(Eigen::Vector2d(-x6, -x5 - x6 * T));
+  return {sol(1), 2.0 * sol(0) + k * (x6 - b)};  // p5, p6(0) = 2 y'(0) + k y0
 }
 
 std::string pattern_label(const std::vector<wheels_segment>& segs) {
@@ -388,9 +388,8 @@ std::string energy_mode_label(const std::vector<wheels_segment>& segs) {
 // Fills the figures and evidence of an energy solution from its costate (p5, p6(0)): segments,
 // switch times, energy, terminal miss, the maximum condition, H drift (seed gauge) and the
 // switching residual (|q6| - 1 at the saturation junctions).
-bool fill_energy_solution(wheels_pitch_solution& s, double x5, double x6, double T, double k, double p5,
+bool fill_energy_solution(wheels_pitch_solution& s, double x5, double x6, double b, double T, double k, double p5,
                           double p6_0, const extremal_run* given = nullptr) {
-  const double b = x6;
   const energy_extremal ex{k, b, p5};
   const auto run = given ? *given : run_extremal(ex, {x5, x6}, p6_0, T, true);
   if (!run.ok) return false;
@@ -576,10 +575,10 @@ bool newton_fd(const F& f, Eigen::VectorXd& y, Eigen::VectorXd& r, double tol, i
 // nodes; residuals the jumps at the nodes and x(T). M = 1 is single shooting on (p5, p6(0)),
 // which for large kT suffers from the e^{k tau} growth of p6 on saturated arcs (eq. 2.23); the
 // nodes keep every propagation short. The guess is the non-saturating extremal (eq. 2.29).
-shooting_outcome shoot_energy(const Eigen::Vector2d& x0, double T, double k, int M, const Eigen::Vector2d& c0,
-                              int max_iterations = 60) {
+shooting_outcome shoot_energy(const Eigen::Vector2d& x0, double b, double T, double k, int M,
+                              const Eigen::Vector2d& c0, int max_iterations = 60) {
   shooting_outcome out;
-  const double b = x0(1), h = T / M;
+  const double h = T / M;
   const int n = 2 + 3 * (M - 1);
   Eigen::VectorXd y(n);
   y.head<2>() = c0;
@@ -657,9 +656,8 @@ struct pattern_guess {
 };
 
 // The pattern of the non-saturating extremal (eq. 2.29): its pieces where |u3| > 1.
-pattern_guess unsaturated_pattern_guess(const Eigen::Vector2d& x0, double T, double k) {
-  const double b = x0(1);
-  const auto c0 = unsaturated_costate(x0(0), b, T);
+pattern_guess unsaturated_pattern_guess(const Eigen::Vector2d& x0, double b, double T, double k) {
+  const auto c0 = unsaturated_costate(x0(0), x0(1), b, k, T);
   std::vector<int> kinds;
   std::vector<double> starts;  // where each piece of the guess begins
   {
@@ -683,10 +681,10 @@ pattern_guess unsaturated_pattern_guess(const Eigen::Vector2d& x0, double T, dou
   return {kinds, starts, c0[0], c0[1]};
 }
 
-shooting_outcome shoot_pattern(const Eigen::Vector2d& x0, double T, double k, const pattern_guess& g, int& iterations) {
+shooting_outcome shoot_pattern(const Eigen::Vector2d& x0, double b, double T, double k, const pattern_guess& g,
+                               int& iterations) {
   shooting_outcome out;
   out.method = "pattern shooting on (p5, p6(0), durations) with the saturated arcs' costate in decaying form";
-  const double b = x0(1);
   const std::vector<int>& kinds = g.kinds;
   const int n = static_cast<int>(kinds.size());
   if (n < 2) return out;  // the guess does not saturate: nothing for this method
@@ -771,19 +769,19 @@ shooting_outcome shoot_pattern(const Eigen::Vector2d& x0, double T, double k, co
 }
 
 // Single shooting from the non-saturating costate; near the time-optimal limit the Mode I.2 / II.2
-// relation; otherwise multiple shooting.
-shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, double k, int& steps) {
-  const auto c = unsaturated_costate(x0(0), x0(1), T);
+// relation (derived for the wheel at rest at the start, b = x6); otherwise multiple shooting.
+shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double b, double T, double k, int& steps) {
+  const auto c = unsaturated_costate(x0(0), x0(1), b, k, T);
   const Eigen::Vector2d guess(c[0], c[1]);
   steps = 0;
-  auto direct = shoot_energy(x0, T, k, 1, guess);
+  auto direct = shoot_energy(x0, b, T, k, 1, guess);
   direct.method = "shooting on (p5, p6(0)) through the closed-form arcs";
   if (direct.converged) return direct;
   int total = direct.iterations;
-  const auto iv = time_optimal_intervals(x0(0), x0(1), k, x0(1));
+  const auto iv = time_optimal_intervals(x0(0), x0(1), k, b);
   const double sg = iv ? iv->sign : 1.0;
-  if (const auto m = mode_i2_general(sg * x0(0), sg * x0(1), T, k)) {
-    auto r = shoot_energy(x0, T, k, 1, Eigen::Vector2d(sg * m->p5, sg * m->p6_0));
+  if (const auto m = b == x0(1) ? mode_i2_general(sg * x0(0), sg * x0(1), T, k) : std::nullopt) {
+    auto r = shoot_energy(x0, b, T, k, 1, Eigen::Vector2d(sg * m->p5, sg * m->p6_0));
     total += r.iterations;
     r.iterations = total;
     r.method = "shooting on (p5, p6(0)) from the Mode I.2 / II.2 relation";
@@ -795,7 +793,7 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
     o.p6_0 = sg * m->p6_0;
     const std::vector<std::pair<int, double>> pattern{
         {static_cast<int>(-sg), m->tau1}, {0, m->tau2}, {static_cast<int>(sg), m->tau3}};
-    o.run = run_pattern(energy_extremal{k, x0(1), o.p5}, x0, o.p6_0, pattern);
+    o.run = run_pattern(energy_extremal{k, b, o.p5}, x0, o.p6_0, pattern);
     o.miss = o.run.xf.norm();
     o.converged = o.miss <= 1e-12 * (1.0 + x0.norm());
     o.iterations = total;
@@ -804,13 +802,13 @@ shooting_outcome solve_energy_costate(const Eigen::Vector2d& x0, double T, doubl
   }
   {
     int it = 0;
-    auto r = shoot_pattern(x0, T, k, unsaturated_pattern_guess(x0, T, k), it);
+    auto r = shoot_pattern(x0, b, T, k, unsaturated_pattern_guess(x0, b, T, k), it);
     total += it;
     r.iterations = total;
     if (r.converged) return r;
   }
   for (int M = std::clamp(static_cast<int>(std::ceil(k * T / 1.5)), 2, 32); M <= 64; M *= 2) {
-    auto r = shoot_energy(x0, T, k, M, guess);
+    auto r = shoot_energy(x0, b, T, k, M, guess);
     ++steps;
     total += r.iterations;
     r.iterations = total;
@@ -869,7 +867,7 @@ const wheels_segment* segment_at(const std::vector<wheels_segment>& segs, double
 
 double wheels_pitch_solution::control(double tau) const {
   const auto* seg = segment_at(segments, tau);
-  if (!seg) return 0.0;
+  if (!seg) return -k * b3;  // at rest: the voltage that cancels the back-EMF (zero motor torque)
   if (seg->kind != 0) return seg->kind;
   const energy_extremal ex{k, b3, p5};
   return ex.control(ex.advance({seg->x5, seg->x6, seg->p6}, 0, tau - seg->start), 0);
@@ -1009,32 +1007,38 @@ double derived_mode_i1_energy(double tau2, double tau3, double k) {
   return 8 * (q - 1) * P / (3 * k * D * D);
 }
 
-wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T, double k, wheels_model model) {
+wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T, double k, wheels_model model,
+                                                  std::optional<double> b3) {
   const auto start = std::chrono::steady_clock::now();
   check_common(x5, x6, k);
   require_finite("attitude", "T", T);
   if (!(T > 0.0)) throw_input_error("attitude", "T", "> 0", T);
+  if (b3) require_finite("attitude", "b3", *b3);
   if (model == wheels_model::seed && x6 != 0.0)
     throw_input_error("attitude", "x0[1]",
                       "0 for the seed's minimum-energy relations (section 2.4 assumes b3 = x6 = 0; use the exact model)",
                       x6);
-  const double t_min = wheels_pitch_min_settling_time(x5, x6, k);
+  if (model == wheels_model::seed && b3 && *b3 != x6)
+    throw_input_error("attitude", "b3", "equal to x6 for the seed model (section 2.4a starts the wheel at rest)", *b3);
+  const double b = b3.value_or(x6);
+  const double t_min = wheels_pitch_min_settling_time(x5, x6, k, b3);
   const double slack = 1e-12 * std::max(1.0, t_min);
   if (!(T >= t_min - slack)) {
-    auto s = infeasible_energy(T, t_min, k, x5, x6);
+    auto s = infeasible_energy(T, t_min, k, x5, x6, b3);
     s.summary.wall_time = seconds_since(start);
     return s;
   }
   wheels_pitch_solution s;
   if (x5 == 0.0 && x6 == 0.0) {
     s = rest_solution(k);
+    s.b3 = b;  // control(): u3 = -k b3 holds the origin
     s.settling_time = T;
     return s;
   }
   const double tol = 1e-10 * (1.0 + std::hypot(x5, x6));
   if (T <= t_min * (1.0 + 1e-12)) {
     // At the minimum settling time the only admissible control is the time-optimal one.
-    s = wheels_pitch_time_optimal(x5, x6, k);
+    s = wheels_pitch_time_optimal(x5, x6, k, wheels_model::exact, b3);
     s.settling_time = T;
     s.cost = s.energy;
     s.summary.reason = "T equals the minimum settling time: the time-optimal control is the only one";
@@ -1101,7 +1105,7 @@ wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T
       s.summary.iterations = static_cast<int>(it);
     }
     const auto run = run_pattern(energy_extremal{k, 0.0, c[0]}, {x5, x6}, c[1], pattern);
-    if (!fill_energy_solution(s, x5, x6, T, k, c[0], c[1], &run)) {
+    if (!fill_energy_solution(s, x5, x6, b, T, k, c[0], c[1], &run)) {
       s.summary.status = solve::status::error;
       s.summary.reason = "the seed's costate gives no extremal";
       return finish(s);
@@ -1115,10 +1119,10 @@ wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T
     return finish(s);
   }
   int steps = 0;
-  const auto r = solve_energy_costate({x5, x6}, T, k, steps);
+  const auto r = solve_energy_costate({x5, x6}, b, T, k, steps);
   s.summary.iterations = r.iterations;
   s.summary.continuation_steps = steps;
-  if (!r.converged || !fill_energy_solution(s, x5, x6, T, k, r.p5, r.p6_0, &r.run)) {
+  if (!r.converged || !fill_energy_solution(s, x5, x6, b, T, k, r.p5, r.p6_0, &r.run)) {
     s.k = k;
     s.x0 = {x5, x6};
     s.settling_time = T;
@@ -1178,7 +1182,7 @@ wheels_pitch_solution wheels_pitch_shooting(bool energy, double x5, double x6, d
     const double p5 = 2.0 * p0(0), p6_0 = 2.0 * p0(1);
     const auto sw = s.switch_times;
     const double J = r.solution.cost;
-    fill_energy_solution(s, x5, x6, T, k, p5, p6_0);
+    fill_energy_solution(s, x5, x6, x6, T, k, p5, p6_0);
     s.summary = r.summary;
     s.switch_times = sw;
     s.energy = 2.0 * J - 0.5 * k * x6 * x6;

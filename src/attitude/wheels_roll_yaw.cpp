@@ -510,8 +510,8 @@ ode::options shooting_options() {
 }
 
 // The saturated extremal from (x0, p0) over [0, T], restarted at every saturation event.
-shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, double T, bool keep = false) {
-  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
+shot shoot(double k, double c, const Eigen::Vector2d& b, double bound, const vec4& x0, const vec4& p0, double T,
+           bool keep = false) {
   shoot_vec y = shoot_vec::Zero();
   y.head<4>() = x0;
   y.segment<4>(4) = p0;
@@ -563,10 +563,10 @@ shot shoot(double k, double c, double bound, const vec4& x0, const vec4& p0, dou
 }
 
 // Newton on p0 for x(T) = 0 with the control bound `bound`; backtracking on |x(T)|.
-bool newton_costate(double k, double c, double bound, const vec4& x0, double T, vec4& p0, int& iterations,
-                    double& miss) {
+bool newton_costate(double k, double c, const Eigen::Vector2d& b, double bound, const vec4& x0, double T, vec4& p0,
+                    int& iterations, double& miss) {
   const double tol = 1e-12 * (1.0 + x0.norm());
-  shot s = shoot(k, c, bound, x0, p0, T);
+  shot s = shoot(k, c, b, bound, x0, p0, T);
   for (int it = 0; it < 40 && s.ok; ++it) {
     miss = s.miss.norm();
     if (miss <= tol) return true;
@@ -575,8 +575,8 @@ bool newton_costate(double k, double c, double bound, const vec4& x0, double T, 
     if (!step.allFinite()) return false;
     double lambda = 1.0;
     bool accepted = false;
-    for (int b = 0; b < 20; ++b, lambda *= 0.5) {
-      const shot t = shoot(k, c, bound, x0, p0 + lambda * step, T);
+    for (int bt = 0; bt < 20; ++bt, lambda *= 0.5) {
+      const shot t = shoot(k, c, b, bound, x0, p0 + lambda * step, T);
       if (t.ok && t.miss.norm() < miss) {
         p0 += lambda * step;
         s = t;
@@ -673,16 +673,16 @@ double seed_energy(const Eigen::Vector2d& angles0, double T) {
 }
 
 Eigen::Vector2d wheels_energy_control(const wheels_energy_solution& s, double k, double c, double tau) {
-  if (s.mode == "rest") return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d& b = s.rates;
+  if (s.mode == "rest") return -k * b;  // the voltage that cancels the back-EMF: zero motor torque
   if (s.alpha != 0.0 || s.beta != 0.0) return seed_energy_control(tau, s.alpha, s.beta, s.T, c);
-  const Eigen::Vector2d b = wheels_initial_rates(s.x0, c);
   if (s.mode == "nonsaturating") {
     Eigen::Matrix<double, 10, 1> z0;
     z0 << s.x0, s.costate0, 1.0, 0.0;
     const Eigen::Matrix<double, 10, 1> z = (affine_hamiltonian(k, c, b) * tau).exp() * z0;
     return switching_values(k, c, b, z.head<8>());
   }
-  const shot r = shoot(k, c, s.bound_scale, s.x0, s.costate0, tau);
+  const shot r = shoot(k, c, b, s.bound_scale, s.x0, s.costate0, tau);
   return saturate(switching_values(k, c, b, r.end.head<8>()), s.bound_scale);
 }
 
@@ -694,7 +694,7 @@ wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double 
 }
 
 wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, double T, double k, double c,
-                                                    roll_yaw_model model) {
+                                                    roll_yaw_model model, std::optional<Eigen::Vector2d> rates) {
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   require_in_range("attitude", "T", T, 1e-6, 1e4);
@@ -702,7 +702,13 @@ wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, d
   wheels_energy_solution s;
   s.T = T;
   s.x0 = x0;
-  const Eigen::Vector2d b = wheels_initial_rates(x0, c);
+  if (rates) {
+    for (int i = 0; i < 2; ++i) require_finite("attitude", "b[" + std::to_string(i) + "]", (*rates)(i));
+    if (model == roll_yaw_model::seed && (*rates - wheels_initial_rates(x0, c)).norm() > 0.0)
+      throw input_error("b", "attitude: the seed's eqs. (2.37)-(2.41) start with the wheels at rest (b of eq. 2.7)");
+  }
+  const Eigen::Vector2d b = rates.value_or(wheels_initial_rates(x0, c));
+  s.rates = b;
   auto finish = [&]() -> wheels_energy_solution& {
     s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return s;
@@ -811,7 +817,7 @@ wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, d
   }
 
   // Saturating: T must allow the manoeuvre at all.
-  const auto fastest = wheels_time_optimal(x0, k, c);
+  const auto fastest = wheels_time_optimal(x0, k, c, roll_yaw_model::exact, b);
   s.min_settling_time = fastest.settling_time;
   if (fastest.summary.status == solve::status::optimal && T <= fastest.settling_time * (1.0 + 1e-9)) {
     s.summary.status = solve::status::infeasible;
@@ -826,7 +832,7 @@ wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, d
   while (bound > 1.0) {
     const double next = std::max(1.0, bound - delta);
     vec4 trial = p;
-    if (newton_costate(k, c, next, x0, T, trial, iterations, miss)) {
+    if (newton_costate(k, c, b, next, x0, T, trial, iterations, miss)) {
       p = trial;
       bound = next;
       ++steps;
@@ -849,7 +855,7 @@ wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, d
                             : "; the minimum settling time is unknown: " + fastest.summary.reason + ")");
     return finish();
   }
-  const shot final = shoot(k, c, 1.0, x0, p, T, true);
+  const shot final = shoot(k, c, b, 1.0, x0, p, T, true);
   s.costate0 = p;
   s.energy = final.energy;
   s.terminal_miss = final.miss.norm();

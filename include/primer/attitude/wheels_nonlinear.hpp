@@ -30,6 +30,7 @@
 //
 // State z = (x1..x6, y1, y2, y3): x as in nonlinear.hpp (roll, roll rate, yaw, yaw rate, pitch,
 // pitch rate; rates d/dtau relative to the orbiting frame), y the normalised wheel speeds.
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -117,6 +118,7 @@ struct wheeled_response {
   vec9 z_final = vec9::Zero();
   double miss = 0.0;            // |x(T)| of the six attitude states (the wheel speeds are free)
   double energy = 0.0;          // int sum u_i (u_i + y_i) dtau: the motors' input energy (eq. 2.20)
+  double fuel = 0.0;            // int sum |u_i| dtau
   plant_trajectory trajectory;  // the attitude states sampled at every break (and sample_step)
   std::vector<Eigen::Vector3d> wheel_speeds;  // y at the same samples
   std::int64_t steps = 0;
@@ -168,5 +170,41 @@ linear_time_optimal wheels_linear_time_optimal(const wheeled_body& plant, const 
 // on the plant.
 closed_loop_result closed_loop_wheels_time_optimal(const wheeled_body& plant, const vec6& x0,
                                                    const closed_loop_options& options = {});
+
+// The first span of a program (the whole program when it is shorter).
+wheel_voltage_program truncate(const wheel_voltage_program& program, double span);
+
+// The linear minimum-energy wheel control (eq. 2.21) over the remaining time T from any plant state
+// z = (x, y) at tau (orbit rate c(tau) frozen): roll/yaw by wheels_min_energy_from_state and pitch
+// by wheels_pitch_energy_optimal with the body rates b = L x + y / k of wheels_linear_time_optimal.
+// An axis whose energy solve fails (T below its minimum settling time, T <= 1e-6, no convergence)
+// takes its time-optimal control instead, counted in time_optimal_fallbacks; an axis exactly at
+// rest, and every axis after its end, holds u = -k b (zero motor torque).
+struct wheels_energy_plan {
+  solve::summary summary;            // the worse of the two axes' solves (those applied)
+  std::string mode;                  // "roll/yaw mode / pitch mode", "time-optimal <mode>" for a fallback
+  double duration = 0.0;             // the end of the control: T, or a fallback's settling time
+  double linear_energy = 0.0;        // the energy axes' E (eq. 2.21 with b); a fallback axis adds 0
+  std::array<std::vector<double>, 3> switch_times;  // per channel: saturation entries/exits, switches
+  wheel_voltage_program program;
+  int time_optimal_fallbacks = 0;
+  std::vector<std::string> fallback_reasons;  // "axis: why" per fallback
+  bool infeasible = false;           // an energy solve said T is below the axis's minimum settling time
+  std::string infeasible_reason;     // its reason (with the minimum)
+};
+wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec9& z, double tau, double T);
+
+// Receding-horizon MINIMUM-ENERGY wheel control of the plant from x0 (wheels at rest) with the
+// overall settling time T, the design of closed_loop_fuel_optimal (nonlinear.hpp): every sample
+// period the fixed-time problem above with the remaining time T - tau from the current (x, y), its
+// first h applied (the control is continuous: a wheel_voltage_program cut at h); once an axis's
+// energy solve fails (T - tau below its minimum settling time, or past T) that axis re-solves
+// time-optimally (time_optimal_fallbacks), with the exact finishes of closed_loop_time_optimal.
+// Status infeasible (reason with the minimum) when T is below an axis's minimum settling time from
+// x0; input_error for T <= 0 or max_time <= T. energy: the motors' input energy (eq. 2.20
+// normalised); fuel: int sum |u_i|; applied: empty (the control is not bang-bang); open_loop_*:
+// the first solve's control on the plant.
+closed_loop_result closed_loop_wheels_min_energy(const wheeled_body& plant, const vec6& x0, double T,
+                                                 const closed_loop_options& options = {});
 
 }  // namespace primer::attitude

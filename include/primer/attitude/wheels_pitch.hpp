@@ -105,7 +105,8 @@ struct wheels_pitch_solution {
   std::vector<double> switch_times;      // instants where u3 switches or enters/leaves saturation
   double terminal_miss = 0.0;            // |x(T)| of the exact response to the control reported
 
-  // The control u3 and the state at tau in [0, T], from the segments in closed form.
+  // The control u3 and the state at tau in [0, T], from the segments in closed form (no segments:
+  // at rest, u3 = -k b3).
   [[nodiscard]] double control(double tau) const;
   [[nodiscard]] Eigen::Vector2d state(double tau) const;
 };
@@ -144,8 +145,12 @@ double wheels_pitch_mode_boundary(double T, double k);
 // Newton from the non-saturating solution (with continuation in the initial state when needed);
 // any x6 with |k x6| < 1. seed: eqs. (2.29)-(2.31), (2.33)-(2.36) by Tables 2.1-2.2, x6 = 0
 // only (input_error otherwise). T below the minimum settling time: status infeasible.
+// b3: the body rate of eq. (2.5), x6 by default (the wheel at rest at the start); a state met
+// later in a manoeuvre (closed loops) has the wheel speed y0 = x6 - b3 != 0 (exact model only).
+// At rest (x5 = x6 = 0) the control is u3 = -k b3, the voltage that cancels the back-EMF.
 wheels_pitch_solution wheels_pitch_energy_optimal(double x5, double x6, double T, double k,
-                                                  wheels_model model = wheels_model::exact);
+                                                  wheels_model model = wheels_model::exact,
+                                                  std::optional<double> b3 = std::nullopt);
 
 // Eq. (2.33) as printed (Mode I.2, x6 = 0): x5^0 and tau3 from tau2.
 Eigen::Vector2d seed_mode_i2_initial_angle(double tau2, double T, double k);

@@ -125,6 +125,7 @@ struct wheels_energy_solution {
   double max_control = 0.0;          // max |u_i| over [0, T]
   double min_settling_time = 0.0;    // filled when T had to be checked against it
   Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+  Eigen::Vector2d rates = Eigen::Vector2d::Zero();     // the body rates b of eq. (2.4) used
   Eigen::Vector4d costate0 = Eigen::Vector4d::Zero();  // p(0) of eq. (2.22)
   std::array<std::vector<double>, 2> switch_times;     // where |u_i| enters or leaves 1
   double terminal_miss = 0.0;        // |x(T)| of the exact dynamics under the control
@@ -142,9 +143,13 @@ struct wheels_energy_solution {
 // the minimum settling time of wheels_time_optimal. model seed (k = 1, b = 0 only, input_error
 // otherwise): eqs. (2.39) and (2.41); status not_converged when eq. (2.40) says the seed's control
 // saturates (the seed leaves that case out).
+// rates: the body rates b of eq. (2.4), eq. (2.7)'s by default (wheels at rest at the start); a
+// state met later in a manoeuvre (closed loops) has b = (x2 - c x3 - y1, x4 + c x1 - y2) with the
+// wheel speeds y (model exact only). At x0 = 0 the control is u = -k b (zero motor torque).
 wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, double T, double k,
                                                     double c,
-                                                    roll_yaw_model model = roll_yaw_model::exact);
+                                                    roll_yaw_model model = roll_yaw_model::exact,
+                                                    std::optional<Eigen::Vector2d> rates = std::nullopt);
 
 // The seed's case b = 0: from the angles (x1^0, x3^0), the rates by eq. (2.18).
 wheels_energy_solution wheels_min_energy(const Eigen::Vector2d& angles0, double T, double k,

@@ -1,14 +1,18 @@
 #pragma once
 // The receding-horizon loop of the closed-loop modes (nonlinear.hpp: jets; wheels_nonlinear.hpp:
-// reaction wheels), one mechanism for every plant: every sample period the linear optimal control
-// from the current plant state, its first h applied to the plant (or all of it when it is shorter
-// than h, an "exact finish").
+// reaction wheels), one mechanism for every plant and every kind of control: every sample period
+// the linear optimal control from the current plant state, its first h applied to the plant (or
+// all of it when it is shorter than h, an "exact finish").
 //
 // The plant state Z is the six attitude states (jets) or those and the wheel speeds (wheels); its
-// first six components are the attitude, which the tolerances measure.
+// first six components are the attitude, which the tolerances measure. The control of a linear
+// solve is a Control of any kind (bang-bang arcs, a continuous wheel voltage program): the loop
+// only asks the solve for its duration and the plant to apply its first span
+// (receding_horizon_plans); receding_horizon is the form for arcs.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +56,8 @@ struct plant_piece {
   double final_time = 0.0;
   Z z_final = Z::Zero();
   double energy = 0.0;          // the motors' input energy over the piece (wheels; 0 for jets)
+  double fuel = 0.0;            // int sum |u_i| over the piece
+  std::vector<jet_arc> applied;  // the piece's control when it is bang-bang (empty otherwise)
   plant_trajectory trajectory;  // attitude samples, from the piece's start
 };
 
@@ -68,21 +74,34 @@ plant_piece<Z> piece_of(const Response& r, const Z& z_final, double energy = 0.0
   return p;
 }
 
-// linear_solve(target, tau) -> linear_time_optimal: the linear control from the plant state
-// target (sub-systems within the tolerances zeroed); apply(z, arcs, tau) -> plant_piece<Z>.
+// A linear solve's control for the loop.
+template <class Control>
+struct loop_plan {
+  solve::summary summary;
+  double settling_time = 0.0;  // the open-loop figure of the first solve
+  double duration = 0.0;       // the end of the control (the loop applies min(h, duration))
+  Control control;
+};
+
+// linear_solve(target, tau) -> loop_plan<Control>: the linear control from the plant state target
+// (sub-systems within the tolerances zeroed); apply(z, control, span, tau) ->
+// std::optional<plant_piece<Z>>: the plant under the control's first span (nothing when the
+// control is empty). fuel: from the merged applied arcs when the pieces are bang-bang, else the
+// pieces' own.
 template <class Z, class LinearSolve, class Apply>
-closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& options, const char* what,
-                                    LinearSolve&& linear_solve, Apply&& apply) {
+closed_loop_result receding_horizon_plans(const Z& z0, const closed_loop_options& options, const char* what,
+                                          LinearSolve&& linear_solve, Apply&& apply) {
   const auto start = std::chrono::steady_clock::now();
   options.validate();
   for (int i = 0; i < z0.size(); ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", z0(i));
   closed_loop_result res;
+  double pieces_fuel = 0.0;
   auto finish = [&](solve::status st, std::string reason) -> closed_loop_result& {
     res.summary.status = st;
     res.summary.reason = std::move(reason);
     res.angle_error = max_abs_angle(res.x_final);
     res.rate_error = max_abs_rate(res.x_final);
-    res.fuel = fuel_of(res.applied);
+    res.fuel = res.applied.empty() ? pieces_fuel : fuel_of(res.applied);
     res.summary.residual_norm = res.x_final.norm();
     res.summary.evaluations = res.solves;
     res.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -124,7 +143,7 @@ closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& opti
       return finish(solve::status::not_converged,
                     "max_solves " + std::to_string(options.max_solves) + " reached before the tolerances");
     }
-    const linear_time_optimal lin = control_from(z, t);
+    const auto lin = control_from(z, t);
     ++res.solves;
     res.summary.iterations += lin.summary.iterations;
     res.summary.max_condition_violation =
@@ -139,25 +158,21 @@ closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& opti
     }
     if (res.solves == 1) {
       res.open_loop_settling_time = lin.settling_time;
-      res.open_loop_fuel = lin.fuel;
-      const plant_piece<Z> open = apply(z0, lin.arcs, 0.0);
-      res.open_loop_miss = open.z_final.template head<6>().norm();
-      res.open_loop_energy = open.energy;
+      if (const auto open = apply(z0, lin.control, lin.duration, 0.0)) {
+        res.open_loop_fuel = open->fuel;
+        res.open_loop_miss = open->z_final.template head<6>().norm();
+        res.open_loop_energy = open->energy;
+      }
     }
-    const double remaining = total_duration(lin.arcs);
-    std::vector<jet_arc> piece;
-    if (remaining <= options.sample_period) {
-      piece = lin.arcs;
-      ++res.exact_finishes;
-    } else {
-      piece = truncate(lin.arcs, options.sample_period);
-    }
-    if (piece.empty()) {
+    const bool whole = lin.duration <= options.sample_period;
+    if (whole) ++res.exact_finishes;
+    const auto applied = apply(z, lin.control, whole ? lin.duration : options.sample_period, t);
+    if (!applied) {
       res.time = t;
       return finish(solve::status::not_converged,
                     "the linear solve returned no control outside the tolerances at tau = " + format_number(t));
     }
-    const plant_piece<Z> step = apply(z, piece, t);
+    const plant_piece<Z>& step = *applied;
     if (step.status != ode::status::completed) {
       res.time = step.final_time;
       res.x_final = step.z_final.template head<6>();
@@ -167,7 +182,7 @@ closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& opti
       res.trajectory.tau.push_back(step.trajectory.tau[k]);
       res.trajectory.x.push_back(step.trajectory.x[k]);
     }
-    for (const auto& a : piece) {
+    for (const auto& a : step.applied) {
       if (!res.applied.empty() && res.applied.back().u == a.u) {
         res.applied.back().duration += a.duration;
       } else {
@@ -175,10 +190,33 @@ closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& opti
       }
     }
     res.energy += step.energy;
+    pieces_fuel += step.fuel;
     t = step.final_time;
     z = step.z_final;
     res.x_final = z.template head<6>();
   }
+}
+
+// The loop for bang-bang controls: linear_solve(target, tau) -> linear_time_optimal;
+// apply(z, arcs, tau) -> plant_piece<Z>.
+template <class Z, class LinearSolve, class Apply>
+closed_loop_result receding_horizon(const Z& z0, const closed_loop_options& options, const char* what,
+                                    LinearSolve&& linear_solve, Apply&& apply) {
+  using arcs = std::vector<jet_arc>;
+  return receding_horizon_plans(
+      z0, options, what,
+      [&](const Z& z, double tau) {
+        const linear_time_optimal lin = linear_solve(z, tau);
+        return loop_plan<arcs>{lin.summary, lin.settling_time, total_duration(lin.arcs), lin.arcs};
+      },
+      [&](const Z& z, const arcs& control, double span, double tau) -> std::optional<plant_piece<Z>> {
+        arcs piece = span >= total_duration(control) ? control : truncate(control, span);
+        if (piece.empty()) return std::nullopt;
+        plant_piece<Z> p = apply(z, piece, tau);
+        p.fuel = fuel_of(piece);
+        p.applied = std::move(piece);
+        return p;
+      });
 }
 
 }  // namespace primer::attitude::detail
