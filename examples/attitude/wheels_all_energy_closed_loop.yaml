@@ -15,4 +15,4 @@ k: 1.0
 x0: [0.074, 0.013, 0.134, -0.007, 0.100, 0.000]
 plant: nonlinear
 loop: closed
-sample_period: 0.1
+sample_period: 0.05

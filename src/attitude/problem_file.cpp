@@ -347,8 +347,9 @@ void closed_loop_fields(io::report& r, const closed_loop_result& res, double sam
   r.fields["final_angle_error"] = res.angle_error;
   r.fields["final_rate_error"] = res.rate_error;
   r.fields["open_loop"] = {{"settling_time", res.open_loop_settling_time},
-                           {wheels ? "energy" : "fuel", wheels ? res.open_loop_energy : res.open_loop_fuel},
+                           {"fuel", res.open_loop_fuel},
                            {"terminal_miss", res.open_loop_miss}};
+  if (wheels) r.fields["open_loop"]["energy"] = res.open_loop_energy;
   io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "x5", "x6"}, {}};
   for (std::size_t j = 0; j < res.trajectory.tau.size(); ++j) {
     const vec6& x = res.trajectory.x[j];

@@ -274,13 +274,17 @@ wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec
   const Eigen::Vector4d xry = z.head<4>();
   const bool horizon = T > min_energy_horizon;
   wheels_energy_plan out;
-  // Why an axis fell back; an infeasible energy solve is the plan's `infeasible`.
-  auto fell_back = [&](const char* axis, const solve::summary& e) {
+  // Why an axis fell back; an infeasible energy solve makes the plan `infeasible`, with the reason
+  // of the axis with the larger minimum settling time (the plan's minimum).
+  auto fell_back = [&](const char* axis, const solve::summary& e, double t_min) {
     ++out.time_optimal_fallbacks;
     std::string why = horizon ? e.reason : "T - tau = " + format_number(T) + " <= " + format_number(min_energy_horizon);
     if (horizon && e.status == solve::status::infeasible) {
+      if (!out.infeasible || t_min > out.infeasible_minimum) {
+        out.infeasible_minimum = t_min;
+        out.infeasible_reason = std::string(axis) + ": " + e.reason;
+      }
       out.infeasible = true;
-      if (out.infeasible_reason.empty()) out.infeasible_reason = std::string(axis) + ": " + e.reason;
     }
     out.fallback_reasons.push_back(std::string(axis) + ": " + why);
   };
@@ -305,10 +309,10 @@ wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec
         out.switch_times[1] = e.switch_times[1];
         ry_e = std::move(e);
       } else {
-        fell_back("roll/yaw", e.summary);
+        fell_back("roll/yaw", e.summary, e.min_settling_time);
       }
     } else {
-      fell_back("roll/yaw", {});
+      fell_back("roll/yaw", {}, 0.0);
     }
     if (!ry_e) {
       ry_t = wheels_time_optimal(xry, k, c, roll_yaw_model::exact, Eigen::Vector2d(b.head<2>()));
@@ -337,10 +341,10 @@ wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec
         out.switch_times[2] = e.switch_times;
         p_e = std::move(e);
       } else {
-        fell_back("pitch", e.summary);
+        fell_back("pitch", e.summary, e.min_settling_time);
       }
     } else {
-      fell_back("pitch", {});
+      fell_back("pitch", {}, 0.0);
     }
     if (!p_e) {
       p_t = wheels_pitch_time_optimal(z(4), z(5), k, wheels_model::exact, b(2));

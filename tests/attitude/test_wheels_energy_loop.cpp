@@ -93,6 +93,36 @@ TEST(WheelsEnergyLoop, LinearisedPlantReproducesTheOpenLoopOptimum) {
   }
 }
 
+// The solvers from a state with the wheels spinning (y != 0, b != eq. 2.7's): along the linearised
+// plant's response to the optimum from x0, the state z(t1) has the remaining energy as its own
+// optimum over T - t1 (the solvers' E at z(t1) against the plant-integrated energy of the head).
+TEST(WheelsEnergyLoop, SpinningWheelsKeepTheRemainderOptimal) {
+  const double k = 1.0, c = 0.1, T = 1.5;
+  const auto plant = spherical(k, c);
+  vec6 x0 = fig_2_4();
+  x0(4) = 0.5;  // pitch saturating (as above)
+  att::plant_options po = linearised_loop(0.1).plant;
+  att::vec9 z0 = att::vec9::Zero();
+  z0.head<6>() = x0;
+  const auto first = att::wheels_linear_min_energy(plant, z0, 0.0, T);
+  ASSERT_EQ(first.summary.status, primer::solve::status::optimal) << first.summary.reason;
+  EXPECT_TRUE(near(first.linear_energy, linear_energy(x0, T, k, c), 1e-12));
+  for (double t1 : {0.3, 0.8, 1.2}) {
+    const auto head = att::apply_open_loop(plant, z0, att::truncate(first.program, t1), po, 0.0);
+    ASSERT_EQ(head.status, primer::ode::status::completed);
+    ASSERT_GT(head.z_final.tail<3>().norm(), 1e-2) << "the wheels spin at t1";
+    const auto rest = att::wheels_linear_min_energy(plant, head.z_final, t1, T - t1);
+    ASSERT_EQ(rest.summary.status, primer::solve::status::optimal) << rest.summary.reason;
+    EXPECT_EQ(rest.time_optimal_fallbacks, 0);
+    EXPECT_TRUE(near(rest.linear_energy, first.linear_energy - head.energy, 1e-7, 1e-10))
+        << t1 << ": " << rest.linear_energy << " vs " << first.linear_energy - head.energy;
+    for (double f : {0.1, 0.5, 0.9}) {
+      const double t = f * (T - t1);
+      EXPECT_LT((rest.program.voltage(t, 0) - first.program.voltage(t1 + t, 0)).norm(), 1e-6) << t1 << " " << f;
+    }
+  }
+}
+
 // The nonlinear plant from the seed's Fig. 2.4 state: within 1e-6 of the origin; energy within a
 // few percent of the open-loop optimum, whose miss is far above 1e-6.
 TEST(WheelsEnergyLoop, NonlinearPlantMeetsTheToleranceFromFigure24) {
@@ -125,17 +155,21 @@ TEST(WheelsEnergyLoop, NonlinearPlantMeetsTheToleranceFromFigure24) {
 TEST(WheelsEnergyLoop, InfeasibleTAndBadInput) {
   const double k = 1.0, c = 0.1;
   const auto plant = spherical(k, c);
+  vec6 pitch_first;  // the pitch minimum the larger
+  pitch_first << 0.01, 0.001, 0.01, -0.001, 0.4, 0.0;
+  for (const vec6& x : {fig_2_4(), pitch_first}) {
+    const auto ry = att::wheels_time_optimal(x.head<4>(), k, c);
+    ASSERT_EQ(ry.summary.status, primer::solve::status::optimal);
+    const double t_pitch = att::wheels_pitch_min_settling_time(x(4), x(5), k);
+    const double t_min = std::max(ry.settling_time, t_pitch);
+    const auto res = att::closed_loop_wheels_min_energy(plant, x, 0.9 * t_min);
+    EXPECT_EQ(res.summary.status, primer::solve::status::infeasible) << res.summary.reason;
+    EXPECT_NE(res.summary.reason.find("minimum settling time"), std::string::npos) << res.summary.reason;
+    const std::string stated = primer::format_number(t_min);
+    EXPECT_NE(res.summary.reason.find(stated), std::string::npos) << res.summary.reason << " (expected " << stated << ")";
+    EXPECT_EQ(res.solves, 1);
+  }
   const vec6 x0 = fig_2_4();
-  const auto ry = att::wheels_time_optimal(x0.head<4>(), k, c);
-  ASSERT_EQ(ry.summary.status, primer::solve::status::optimal);
-  const double t_pitch = att::wheels_pitch_min_settling_time(x0(4), x0(5), k);
-  const double t_min = std::max(ry.settling_time, t_pitch);
-  const auto res = att::closed_loop_wheels_min_energy(plant, x0, 0.9 * t_min);
-  EXPECT_EQ(res.summary.status, primer::solve::status::infeasible) << res.summary.reason;
-  EXPECT_NE(res.summary.reason.find("minimum settling time"), std::string::npos) << res.summary.reason;
-  const std::string stated = primer::format_number(ry.settling_time >= t_pitch ? ry.settling_time : t_pitch);
-  EXPECT_NE(res.summary.reason.find(stated), std::string::npos) << res.summary.reason << " (expected " << stated << ")";
-  EXPECT_EQ(res.solves, 1);
 
   auto names = [&](const char* field, auto&& call) {
     try {

@@ -190,7 +190,8 @@ struct wheels_energy_plan {
   int time_optimal_fallbacks = 0;
   std::vector<std::string> fallback_reasons;  // "axis: why" per fallback
   bool infeasible = false;           // an energy solve said T is below the axis's minimum settling time
-  std::string infeasible_reason;     // its reason (with the minimum)
+  double infeasible_minimum = 0.0;   // the larger of the infeasible axes' minimum settling times
+  std::string infeasible_reason;     // that axis's reason (with the minimum)
 };
 wheels_energy_plan wheels_linear_min_energy(const wheeled_body& plant, const vec9& z, double tau, double T);
 
