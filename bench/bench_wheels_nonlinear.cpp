@@ -1,6 +1,7 @@
 // The nonlinear satellite with reaction wheels (seed 000 section 2.2): the linear time-optimal
 // wheel controls of Fig. 2.4's state (c = 0.1, k = 1) solved and applied open loop to the
-// nine-state plant, and the propagation alone; minimum energy (T = 2) likewise.
+// nine-state plant, and the propagation alone; minimum energy (T = 2) likewise; the closed loops
+// (time-optimal, and minimum energy with T = 3) on the nonlinear plant at h = 0.05.
 #include <benchmark/benchmark.h>
 
 #include "primer/attitude/wheels_nonlinear.hpp"
@@ -50,5 +51,42 @@ void BM_WheelsOpenLoopEnergy(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_WheelsOpenLoopEnergy)->Unit(benchmark::kMillisecond);
+
+// The receding-horizon loops from Fig. 2.4's state to 1e-6, h = 0.05.
+att::closed_loop_options loop_options() {
+  att::closed_loop_options o;
+  o.sample_period = 0.05;
+  return o;
+}
+
+void BM_WheelsClosedLoopTime(benchmark::State& state) {
+  const auto p = plant();
+  const auto x0 = figure_2_4_state();
+  const auto o = loop_options();
+  int solves = 0;
+  for (auto _ : state) {
+    const auto r = att::closed_loop_wheels_time_optimal(p, x0, o);
+    solves = r.solves;
+    benchmark::DoNotOptimize(r.time);
+  }
+  state.counters["solves"] = solves;
+}
+BENCHMARK(BM_WheelsClosedLoopTime)->Unit(benchmark::kMillisecond);
+
+// Minimum energy with T = 3: 60 re-solves of eq. (2.21) over T - tau (nonsaturating roll/yaw, an
+// 10 x 10 exponential per voltage evaluation).
+void BM_WheelsClosedLoopEnergy(benchmark::State& state) {
+  const auto p = plant();
+  const auto x0 = figure_2_4_state();
+  const auto o = loop_options();
+  int solves = 0;
+  for (auto _ : state) {
+    const auto r = att::closed_loop_wheels_min_energy(p, x0, 3.0, o);
+    solves = r.solves;
+    benchmark::DoNotOptimize(r.energy);
+  }
+  state.counters["solves"] = solves;
+}
+BENCHMARK(BM_WheelsClosedLoopEnergy)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -745,6 +745,13 @@ std::vector<std::vector<std::string>> demo_rows() {
        "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "-", wc.summary, wc.time,
        std::to_string(wc.solves) + " solves, energy " + fmt(wc.energy, "%.4f") + " (open loop " +
            fmt(wc.open_loop_energy, "%.4f") + "), final error " + fmt(std::max(wc.angle_error, wc.rate_error), "%.1e"));
+  const auto we = closed_loop_wheels_min_energy(wheels, x24n, 3.0);
+  push("wheels, nonlinear plant, minimum-energy closed loop (Fig. 2.4)", "re-solve T - tau every 0.05 with b = L x + y / k",
+       "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "3", we.summary, we.energy,
+       "settled at " + fmt(we.time, "%.4f") + ", " + std::to_string(we.solves) + " solves (" +
+           std::to_string(we.time_optimal_fallbacks) + " time-optimal), open-loop energy " +
+           fmt(we.open_loop_energy, "%.4f") + " (miss " + fmt(we.open_loop_miss, "%.2e") + "), final error " +
+           fmt(std::max(we.angle_error, we.rate_error), "%.1e"));
   return rows;
 }
 
