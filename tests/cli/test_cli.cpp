@@ -200,8 +200,19 @@ TEST(Cli, WheelsOnTheNonlinearPlant) {
   };
   // Minimum energy needs roll/yaw at rest in inertial space (eq. 2.18); Fig. 2.4's x0 is not.
   EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set criterion=energy --set T=2"), "x0");
-  // The wheels' closed loop is time-optimal only.
-  EXPECT_EQ(field(example("wheels_all_closed_loop.yaml") + " --set criterion=energy --set T=2"), "loop");
+  // The wheels' minimum-energy closed loop: Fig. 2.4's x0 (b != 0) is taken; cost is the energy;
+  // T below the minimum settling time is infeasible with the minimum; a bad sample period is named.
+  const auto en = run("solve " + example("wheels_all_energy_closed_loop.yaml") + " --json");
+  ASSERT_EQ(en.code, 0) << en.out;
+  const auto ej = nlohmann::json::parse(en.out);
+  EXPECT_EQ(ej["cost"].get<double>(), ej["energy"].get<double>());
+  EXPECT_LE(ej["final_angle_error"].get<double>(), 1e-6);
+  EXPECT_LE(ej["final_rate_error"].get<double>(), 1e-6);
+  EXPECT_TRUE(ej["open_loop"].contains("fuel"));
+  const auto short_T = run("solve " + example("wheels_all_energy_closed_loop.yaml") + " --set T=0.5 --json");
+  EXPECT_EQ(short_T.code, 3) << short_T.out;
+  EXPECT_NE(short_T.out.find("minimum settling time"), std::string::npos) << short_T.out;
+  EXPECT_EQ(field(example("wheels_all_energy_closed_loop.yaml") + " --set sample_period=0"), "sample_period");
   EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set eccentricity=0.1"), "eccentricity");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gyroscopic_coupling=true"), "gyroscopic_coupling");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set loop_model=spherical"), "loop_model");
