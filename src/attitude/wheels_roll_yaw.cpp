@@ -509,9 +509,10 @@ ode::options shooting_options() {
   return o;
 }
 
-// The saturated extremal from (x0, p0) over [0, T], restarted at every saturation event.
+// The saturated extremal from (x0, p0) over [0, T], restarted at every saturation event; steps of
+// at most max_step (T / 128 when 0).
 shot shoot(double k, double c, const Eigen::Vector2d& b, double bound, const vec4& x0, const vec4& p0, double T,
-           bool keep = false) {
+           bool keep = false, double max_step = 0.0) {
   shoot_vec y = shoot_vec::Zero();
   y.head<4>() = x0;
   y.segment<4>(4) = p0;
@@ -532,7 +533,7 @@ shot shoot(double k, double c, const Eigen::Vector2d& b, double bound, const vec
     // Steps of at most T / 128, so that a short excursion of |q_i| beyond the bound (two
     // crossings) is not stepped over between two accepted steps.
     ode::options opt = shooting_options();
-    opt.max_step = T / 128;
+    opt.max_step = max_step > 0.0 ? max_step : T / 128;
     const auto r = ode::integrate<shoot_dim>(f, t, y, T, opt, events, keep ? &tr : nullptr);
     if (keep) out.pieces.push_back(std::move(tr));
     t = r.t;
@@ -682,7 +683,19 @@ Eigen::Vector2d wheels_energy_control(const wheels_energy_solution& s, double k,
     const Eigen::Matrix<double, 10, 1> z = (affine_hamiltonian(k, c, b) * tau).exp() * z0;
     return switching_values(k, c, b, z.head<8>());
   }
-  const shot r = shoot(k, c, b, s.bound_scale, s.x0, s.costate0, tau);
+  // From the last knot at or before tau (the extremal at an interior step of the solve's own
+  // integration), a short integration at the solve's step bound, instead of one from tau = 0.
+  vec8 z0;
+  z0 << s.x0, s.costate0;
+  double t0 = 0.0;
+  if (!s.knot_times.empty()) {
+    const auto it = std::upper_bound(s.knot_times.begin(), s.knot_times.end(), tau);
+    const std::size_t j = it == s.knot_times.begin() ? 0 : static_cast<std::size_t>(it - s.knot_times.begin()) - 1;
+    z0 = s.knots[j];
+    t0 = s.knot_times[j];
+  }
+  if (!(tau > t0)) return saturate(switching_values(k, c, b, z0), s.bound_scale);
+  const shot r = shoot(k, c, b, s.bound_scale, z0.head<4>(), z0.tail<4>(), tau - t0, false, s.T / 128);
   return saturate(switching_values(k, c, b, r.end.head<8>()), s.bound_scale);
 }
 
@@ -857,6 +870,15 @@ wheels_energy_solution wheels_min_energy_from_state(const Eigen::Vector4d& x0, d
   }
   const shot final = shoot(k, c, b, 1.0, x0, p, T, true);
   s.costate0 = p;
+  // Knots for wheels_energy_control: the start and every step inside a piece (not the pieces'
+  // first steps, which start on a saturation event, where the mode is ambiguous).
+  s.knot_times = {0.0};
+  s.knots = {(vec8() << x0, p).finished()};
+  for (const auto& tr : final.pieces)
+    for (std::size_t i = 1; i < tr.steps().size(); ++i) {
+      s.knot_times.push_back(tr.steps()[i].t);
+      s.knots.push_back(tr.steps()[i].x.head<8>());
+    }
   s.energy = final.energy;
   s.terminal_miss = final.miss.norm();
   s.summary.residual_norm = s.terminal_miss;

@@ -63,7 +63,8 @@ att::closed_loop_options linearised_loop(double h) {
 
 // Principle of optimality on the exact linear model: (a) the seed's case b = 0 (eq. 2.18), non-
 // saturating; (b) initial body rates b != 0 (Fig. 2.4's roll/yaw) with a saturating pitch
-// manoeuvre (x5 = 0.5 > T^2 / 6 of eq. 2.30 for T = 1.5, below (x5)max of eq. 2.32).
+// manoeuvre (x5 = 0.5 > T^2 / 6 of eq. 2.30 for T = 1.5, below (x5)max of eq. 2.32); (c) Fig.
+// 2.4's x0 in T = 0.8, just above its minimum settling time 0.7305: roll/yaw saturating.
 TEST(WheelsEnergyLoop, LinearisedPlantReproducesTheOpenLoopOptimum) {
   const double k = 1.0, c = 0.1;
   const auto plant = spherical(k, c);
@@ -76,7 +77,8 @@ TEST(WheelsEnergyLoop, LinearisedPlantReproducesTheOpenLoopOptimum) {
   b(4) = 0.5;
   ASSERT_GT(b(4), att::wheels_pitch_unsaturated_limit(1.5, k));
   ASSERT_LT(b(4), att::wheels_pitch_max_initial_angle(1.5, k));
-  for (const auto& [x0, T, h] : {instance{a, 2.0, 0.1}, instance{b, 1.5, 0.1}}) {
+  ASSERT_EQ(att::wheels_min_energy_from_state(fig_2_4().head<4>(), 0.8, k, c).mode, "saturating");
+  for (const auto& [x0, T, h] : {instance{a, 2.0, 0.1}, instance{b, 1.5, 0.1}, instance{fig_2_4(), 0.8, 0.1}}) {
     const double E = linear_energy(x0, T, k, c);
     const auto res = att::closed_loop_wheels_min_energy(plant, x0, T, linearised_loop(h));
     ASSERT_EQ(res.summary.status, primer::solve::status::optimal) << res.summary.reason;

@@ -130,6 +130,10 @@ struct wheels_energy_solution {
   std::array<std::vector<double>, 2> switch_times;     // where |u_i| enters or leaves 1
   double terminal_miss = 0.0;        // |x(T)| of the exact dynamics under the control
   double bound_scale = 1.0;          // control bound of the result (1 unless continuation stopped)
+  // Saturating exact solutions: the extremal (x, p) at interior steps of its integration, from
+  // which wheels_energy_control integrates a short way (increasing knot_times, the first 0).
+  std::vector<double> knot_times;
+  std::vector<Eigen::Matrix<double, 8, 1>> knots;
   // The seed's first-order constants alpha, beta of eq. (2.39) (model seed only).
   double alpha = 0.0, beta = 0.0;
 };
