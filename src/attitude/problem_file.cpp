@@ -347,8 +347,9 @@ void closed_loop_fields(io::report& r, const closed_loop_result& res, double sam
   r.fields["final_angle_error"] = res.angle_error;
   r.fields["final_rate_error"] = res.rate_error;
   r.fields["open_loop"] = {{"settling_time", res.open_loop_settling_time},
-                           {wheels ? "energy" : "fuel", wheels ? res.open_loop_energy : res.open_loop_fuel},
+                           {"fuel", res.open_loop_fuel},
                            {"terminal_miss", res.open_loop_miss}};
+  if (wheels) r.fields["open_loop"]["energy"] = res.open_loop_energy;
   io::table t{"trajectory", {"tau", "x1", "x2", "x3", "x4", "x5", "x6"}, {}};
   for (std::size_t j = 0; j < res.trajectory.tau.size(); ++j) {
     const vec6& x = res.trajectory.x[j];
@@ -492,8 +493,12 @@ io::report wheels_all_report(const six_axis_options& o, const std::vector<double
     closed_loop_options cl;
     cl.sample_period = o.sample_period;
     cl.plant = po;
-    const auto res = closed_loop_wheels_time_optimal(plant, x0, cl);
-    record_outcome(r, res.summary, res.time);
+    // The energy loop runs on past T to remove the plant's miss.
+    if (energy) cl.max_time = std::max(cl.max_time, 2.0 * o.T);
+    const auto res = energy ? closed_loop_wheels_min_energy(plant, x0, o.T, cl)
+                            : closed_loop_wheels_time_optimal(plant, x0, cl);
+    if (energy) r.fields["time_optimal_fallbacks"] = res.time_optimal_fallbacks;
+    record_outcome(r, res.summary, energy ? res.energy : res.time);
     closed_loop_fields(r, res, o.sample_period, true);
     return r;
   }
@@ -574,9 +579,6 @@ io::report solve_file(const io::json& doc) {
       o.c = c;
       o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
       o.loop = keys.choice("loop", {"open", "closed"}, "open");
-      if (o.loop == "closed" && crit != "time")
-        throw input_error("loop", "attitude: actuator: wheels takes loop: closed with criterion: time only (the "
-                                  "minimum-energy loop is not built), got criterion: " + crit);
       o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
       if (meth != "closed_form" || model != "exact")
         throw input_error("method", "attitude: actuator: wheels, axes: all uses the exact linear solvers (method: "
@@ -743,6 +745,13 @@ std::vector<std::vector<std::string>> demo_rows() {
        "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "-", wc.summary, wc.time,
        std::to_string(wc.solves) + " solves, energy " + fmt(wc.energy, "%.4f") + " (open loop " +
            fmt(wc.open_loop_energy, "%.4f") + "), final error " + fmt(std::max(wc.angle_error, wc.rate_error), "%.1e"));
+  const auto we = closed_loop_wheels_min_energy(wheels, x24n, 3.0);
+  push("wheels, nonlinear plant, minimum-energy closed loop (Fig. 2.4)", "re-solve T - tau every 0.05 with b = L x + y / k",
+       "(0.074, 0.013, 0.134, -0.007, 0.100, 0)", "3", we.summary, we.energy,
+       "settled at " + fmt(we.time, "%.4f") + ", " + std::to_string(we.solves) + " solves (" +
+           std::to_string(we.time_optimal_fallbacks) + " time-optimal), open-loop energy " +
+           fmt(we.open_loop_energy, "%.4f") + " (miss " + fmt(we.open_loop_miss, "%.2e") + "), final error " +
+           fmt(std::max(we.angle_error, we.rate_error), "%.1e"));
   return rows;
 }
 
