@@ -82,6 +82,11 @@ void orbit_transfer_problem::validate() const {
     initial_orbit.validate("initial_orbit");
   }
   target_orbit.validate("target_orbit");
+  if (criterion == transfer_criterion::energy && !duration)
+    throw_input_error(ctx, "duration",
+                      "a number > 0 for criterion energy (with the duration free the energy has no minimum: "
+                      "it falls towards 0 as the duration grows)",
+                      "free");
   if (duration) {
     require_finite(ctx, "duration", *duration);
     if (!(*duration > 0)) throw_input_error(ctx, "duration", "> 0 or free", *duration);
@@ -197,12 +202,22 @@ layout layout_of(const orbit_transfer_problem& pb) {
   return L;
 }
 
+// The running cost l1 |u| + (l2 / 2) |u|^2 of the magnitude law (pmp::scalar_law on [0, a]).
+struct weights {
+  double l1 = 0.0, l2 = 0.0;
+};
+// Fuel: the propellant int |u| / c dt (see the header).
+weights fuel_weights(double c) { return {1 / c, 0.0}; }
+// The energy-to-fuel homotopy's member eps: (1/c) [(1 - eps) |u| + eps |u|^2 / (2 a)]; eps = 1 is
+// the energy cost (1/(2 a c)) int |u|^2, eps = 0 the fuel.
+weights homotopy_weights(double a, double c, double eps) { return {(1 - eps) / c, eps / (a * c)}; }
+
 class transfer_shooting {
  public:
-  transfer_shooting(const orbit_transfer_problem& pb, double a, double l2, double duration,
+  transfer_shooting(const orbit_transfer_problem& pb, double a, weights w, double duration,
                     double angle)
-      : m_pb(pb), m_L(layout_of(pb)), m_a(a), m_l1(1 / pb.engine.c), m_duration(duration),
-        m_angle(angle), m_sys(make_system(pb.engine.c, a, l2)) {
+      : m_pb(pb), m_L(layout_of(pb)), m_a(a), m_l1(w.l1), m_duration(duration),
+        m_angle(angle), m_sys(make_system(pb.engine.c, a, w)) {
     m_prop.ode.rtol = m_prop.ode.atol = 1e-12;
     m_prop.max_switches = 40;
     m_prop.max_step_fraction = 1.0 / 64;
@@ -324,10 +339,10 @@ class transfer_shooting {
   }
 
  private:
-  static system make_system(double c, double a, double l2) {
+  static system make_system(double c, double a, weights w) {
     polar_model model;
     model.c = c;
-    return system(model, {pmp::scalar_law(0.0, a, 1 / c, l2, "thrust")}, 0.0);
+    return system(model, {pmp::scalar_law(0.0, a, w.l1, w.l2, "thrust")}, 0.0);
   }
   const orbit_transfer_problem& m_pb;
   layout m_L;
@@ -337,17 +352,18 @@ class transfer_shooting {
 };
 
 // The start from the impulsive transfer at thrust a: y and a summary of it.
-Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin,
-                                const layout& L, impulsive_transfer* imp_out) {
+// The departure orbit, or the osculating orbit of a fixed departure point.
+orbit_spec departure_orbit(const orbit_transfer_problem& pb) {
+  if (!pb.initial_state) return pb.initial_orbit;
+  const departure_state& s = *pb.initial_state;
+  const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+  return orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
+}
+
+Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L) {
   const double c = pb.engine.c;
-  orbit_spec from = pb.initial_orbit;
-  if (pb.initial_state) {  // the osculating orbit of the fixed point
-    const departure_state& s = *pb.initial_state;
-    const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
-    from = orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
-  }
+  const orbit_spec from = departure_orbit(pb);
   const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
-  if (imp_out) *imp_out = imp;
   // The impulses inflated by `margin`: finite burns lose delta-v to gravity, and with the exact
   // impulsive values the switching function only touches its threshold at the second apse (the
   // impulsive extremal is the limit), so that the second burn would be missed.
@@ -389,20 +405,178 @@ Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, doub
 
 // The acceleration at which the first burn of the impulsive start spans one radian.
 double start_thrust(const orbit_transfer_problem& pb) {
-  orbit_spec from = pb.initial_orbit;
-  if (pb.initial_state) {
-    const departure_state& s = *pb.initial_state;
-    const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
-    from = orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
-  }
+  const orbit_spec from = departure_orbit(pb);
   const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
   const double omega = from.k() / (imp.r_dep * imp.r_dep);
   return (1 - std::exp(-imp.dv1 / pb.engine.c)) * pb.engine.c * omega;
 }
 
+// Iteration counts of the nonlinear solves go into the summary.
+struct counted_solver {
+  solve::summary& sum;
+  solve::nonlinear_options nl;
+  solve::nonlinear_result operator()(const transfer_shooting& sh, const Eigen::VectorXd& y) const {
+    return (*this)(sh, y, nl);
+  }
+  solve::nonlinear_result operator()(const transfer_shooting& sh, const Eigen::VectorXd& y,
+                                     const solve::nonlinear_options& o) const {
+    const auto r = sh.solve(y, o);
+    sum.iterations += r.iterations;
+    sum.evaluations += r.evaluations;
+    return r;
+  }
+};
+
+bool accepted(const solve::nonlinear_result& r) {
+  return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-10;
+}
+
+// A start path's outcome: the unknowns y (in the layout of the problem it was asked for), the
+// stage lines, or the reason it stopped.
+struct path_result {
+  bool ok = false;
+  Eigen::VectorXd y;
+  std::vector<std::string> stages;
+  std::string reason;
+};
+
+// The problem with running cost l1 |u| + (l2/2) |u|^2 (l2 > 0; l1 = 0: energy) at the fixed
+// duration of `pb`, polar angle free (pb.polar_angle unset), by continuation in the target orbit
+// from the departure orbit (see the header); with l1 > 0 the dead zone grows with the same
+// parameter from 0.
+path_result energy_start(const orbit_transfer_problem& pb, double a, weights w_end, const counted_solver& solver) {
+  path_result out;
+  const double T = *pb.duration;
+  const orbit_spec from = departure_orbit(pb), to = pb.target_orbit;
+  auto target_at = [&](double lambda) {
+    if (lambda >= 1.0) return to;
+    if (from.is_circle() && to.is_circle()) return orbit_spec::circle(from.alpha() + lambda * (to.alpha() - from.alpha()));
+    return orbit_spec::apsides(from.alpha() + lambda * (to.alpha() - from.alpha()),
+                               from.beta() + lambda * (to.beta() - from.beta()));
+  };
+  // The first member, 5 % of the way, at l1 = 0 (see below).
+  constexpr double lambda0 = 0.05;
+  auto member = [&](double lambda, const Eigen::VectorXd& guess, const solve::nonlinear_options& o) {
+    orbit_transfer_problem p = pb;
+    p.target_orbit = target_at(lambda);
+    const double ramp = std::max(0.0, (lambda - lambda0) / (1 - lambda0));
+    return solver(transfer_shooting(p, a, {ramp * w_end.l1, w_end.l2}, T, 0.0), guess, o);
+  };
+  // The first member from a small primer along the motion (against it when lowering), of the
+  // size that gives the mean acceleration of that member's impulsive delta-v over T (|u| = mu
+  // |p_u| / l2 in the linear piece); p_mu = 0; the departure point at the apse the impulsive transfer
+  // would use.
+  const layout L = layout_of(pb);
+  const impulsive_transfer imp = apse_to_apse(from, to);
+  Eigen::VectorXd y0 = Eigen::VectorXd::Zero(L.size);
+  const double u_mean = lambda0 * (imp.dv1 + imp.dv2) / T;
+  y0(2) = (imp.raising ? 1.0 : -1.0) * u_mean * w_end.l2;
+  if (L.departure_free) y0(L.i_f0) = imp.raising ? 0.0 : std::numbers::pi;
+  solve::nonlinear_options first = solver.nl;
+  first.max_iterations = 60;
+  const auto r0 = member(lambda0, y0, first);
+  if (!accepted(r0)) {
+    out.reason = "energy start: the first member of the target continuation did not converge (" +
+                 std::string(solve::to_string(r0.status)) + ", |F| = " + format_number(r0.residual_norm) + ")";
+    return out;
+  }
+  solve::continuation_options co;
+  co.initial_step = 0.1;
+  co.max_steps = 60;
+  const auto cp = solve::continue_path(
+      [&](double lambda, const Eigen::VectorXd& guess) { return member(lambda, guess, solver.nl); }, lambda0, 1.0,
+      r0.y, co);
+  solver.sum.continuation_steps += cp.steps;
+  if (!cp.success) {
+    out.reason = "energy start: the continuation in the target orbit stopped at " + format_number(cp.lambda) +
+                 " of the way (the duration " + format_number(T) + " may be too short for a = " + format_number(a) +
+                 ")";
+    return out;
+  }
+  out.ok = true;
+  out.y = cp.y;
+  out.stages.push_back("energy start: target continuation from the departure orbit, " + std::to_string(cp.steps) +
+                       " steps");
+  return out;
+}
+
+// The energy-to-fuel homotopy (see the header): the free problem's unknowns (layout of free_pb,
+// duration and angle free) from the path at the fixed duration T.
+path_result energy_to_fuel(const orbit_transfer_problem& free_pb, double a, double T, double eps0,
+                           const counted_solver& solver) {
+  const double c = free_pb.engine.c;
+  orbit_transfer_problem pT = free_pb;
+  pT.duration = T;
+  constexpr double eps_min = 1e-4;
+  path_result out = energy_start(pT, a, homotopy_weights(a, c, eps0), solver);
+  if (!out.ok) return out;
+  out.ok = false;
+  auto eps_of = [&](double lambda) { return eps0 * std::pow(eps_min / eps0, lambda); };
+  solve::continuation_options co;
+  co.max_steps = 60;
+  const auto cp = solve::continue_path(
+      [&](double lambda, const Eigen::VectorXd& guess) {
+        return solver(transfer_shooting(pT, a, homotopy_weights(a, c, eps_of(lambda)), T, 0.0), guess);
+      },
+      0.0, 1.0, out.y, co);
+  solver.sum.continuation_steps += cp.steps;
+  // The bang-bang law from the end of the path, also when the path stopped short of eps_min (its
+  // last steps, where the linear piece of the law is narrower than 1e-3 / c, are the hardest).
+  const std::string reached = format_number(eps_of(cp.lambda));
+  out.stages.push_back("energy-to-fuel homotopy eps " + format_number(eps0) + " -> " + reached + " at duration " + format_number(T) + ": " +
+                       std::to_string(cp.steps) + " steps");
+  auto fuel_at = [&](double duration, const Eigen::VectorXd& guess) {
+    return solver(transfer_shooting(pT, a, fuel_weights(c), duration, 0.0), guess);
+  };
+  auto rb = fuel_at(T, cp.y);
+  if (!accepted(rb)) {
+    out.reason = "energy-to-fuel homotopy at duration " + format_number(T) + " reached eps = " + reached +
+                 ", the bang-bang law from there did not converge (" + solve::to_string(rb.status) + ")";
+    return out;
+  }
+  const layout LT = layout_of(pT), Lf = layout_of(free_pb);
+  auto release = [&](double duration, const Eigen::VectorXd& yT) {
+    Eigen::VectorXd yf = Eigen::VectorXd::Zero(Lf.size);
+    yf.head<4>() = yT.head<4>();
+    if (Lf.time_free) yf(Lf.i_tf) = duration;
+    if (Lf.departure_free) yf(Lf.i_f0) = yT(LT.i_f0);
+    return solver(transfer_shooting(free_pb, a, fuel_weights(c), 0.0, 0.0), yf);
+  };
+  auto rf = release(T, rb.y);
+  if (!accepted(rf)) {
+    // Along the fixed-duration fuel solutions the fuel falls with the duration while H > 0
+    // (d cost / dT = -H): continue in the duration towards H = 0 and release it there.
+    const transfer_shooting ref(pT, a, fuel_weights(c), T, 0.0);
+    auto h_of = [&](const Eigen::VectorXd& yT) {
+      const z_type za = ref.z0(yT);
+      return ref.sys().hamiltonian(ref.sys().mode_at(0.0, za), 0.0, za);
+    };
+    const double sign = h_of(rb.y) > 0 ? 1.0 : -1.0;
+    const double T_far = sign > 0 ? 2 * T : 0.5 * T;
+    const auto ct = solve::continue_path(
+        [&](double lambda, const Eigen::VectorXd& guess) { return fuel_at(T + lambda * (T_far - T), guess); }, 0.0, 1.0,
+        rb.y, co, [&](double, const Eigen::VectorXd& yT) { return sign * h_of(yT) <= 0.0; });
+    solver.sum.continuation_steps += ct.steps;
+    const double T1 = T + ct.lambda * (T_far - T);
+    if (ct.success) rf = release(T1, ct.y);
+    if (!ct.success || !accepted(rf)) {
+      out.reason = "the fuel solution at duration " + format_number(T) +
+                   " does not restart the free-duration problem, nor at duration " + format_number(T1);
+      return out;
+    }
+    out.stages.push_back("fixed-duration fuel continued to duration " + format_number(T1) + " (H changes sign)");
+  }
+  out.stages.push_back("bang-bang, then the duration released: " + std::to_string(rb.iterations + rf.iterations) +
+                       " iterations");
+  out.ok = true;
+  out.y = rf.y;
+  return out;
+}
+
 }  // namespace
 
-orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem) {
+orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem,
+                                             const orbit_transfer_options& options) {
   problem.validate();
   const auto start = std::chrono::steady_clock::now();
   orbit_transfer_solution out;
@@ -414,102 +588,126 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     return out;
   };
   const double a = problem.engine.a, c = problem.engine.c;
-  auto count = [&](const solve::nonlinear_result& r) {
-    sum.iterations += r.iterations;
-    sum.evaluations += r.evaluations;
-    return r;
-  };
+  const bool energy = problem.criterion == transfer_criterion::energy;
+  // Energy: (1/2) int |u|^2 itself (l2 = 1; the homotopy's eps = 1 member is this times 1/(a c)).
+  const weights w = energy ? weights{0.0, 1.0} : fuel_weights(c);
   solve::nonlinear_options nl;
   nl.tolerance = 1e-10;
   nl.max_iterations = 40;
-  auto ok = [](const solve::nonlinear_result& r) {
-    return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-10;
-  };
+  const counted_solver count{sum, nl};
+  auto ok = accepted;
 
-  // Stage 1: the free problem (angle and duration free) from the impulsive start; a fixed angle
-  // or duration afterwards by continuation from the free solution's values.
+  // Stage 1: the free problem (angle free; the duration free too for fuel); a fixed angle or
+  // duration afterwards by continuation from the free solution's values.
   orbit_transfer_problem free_pb = problem;
-  free_pb.duration.reset();
+  if (!energy) free_pb.duration.reset();
   free_pb.polar_angle.reset();
   const layout Lf = layout_of(free_pb);
-  impulsive_transfer imp;
   Eigen::VectorXd y;
   solve::nonlinear_result r;
-  constexpr std::array<double, 4> margins{0.02, 0.05, 0.1, 0.01};
-  for (const double margin : margins) {
-    y = impulsive_start(free_pb, a, margin, Lf, &imp);
-    const transfer_shooting sh(free_pb, a, 0.0, 0.0, 0.0);
-    r = count(sh.solve(y, nl));
-    if (ok(r)) {
-      out.stages.push_back("bang-bang from the impulsive start (delta-v margin " + format_number(margin) +
-                           "): " + std::to_string(r.iterations) + " iterations");
-      break;
-    }
-  }
+  r.residual_norm = std::numeric_limits<double>::infinity();  // nothing solved yet
+  std::string method = energy ? "indirect shooting after the target continuation (energy start)"
+                              : "indirect shooting from the impulsive two-burn start";
+  const impulsive_transfer imp = apse_to_apse(departure_orbit(free_pb), free_pb.target_orbit);
   out.impulsive_delta_v = imp.dv1 + imp.dv2;
-  if (!ok(r)) {
-    // Thrust homotopy from the acceleration a0 at which the first burn spans about one radian of
-    // the departure orbit: there the switching windows are wide, the impulsive start lies in the
-    // basin of the bang-bang shooting, and the burns keep their number along the path in a
-    // (they shorten like 1 / a).
-    const double a0 = start_thrust(free_pb);
-    solve::nonlinear_result r0;
+  if (energy) {
+    const path_result e = energy_start(free_pb, a, w, count);
+    if (!e.ok) return finish(solve::status::not_converged, e.reason);
+    y = e.y;
+    out.stages = e.stages;
+  } else {
+    constexpr std::array<double, 4> margins{0.02, 0.05, 0.1, 0.01};
     for (const double margin : margins) {
-      r0 = count(transfer_shooting(free_pb, a0, 0.0, 0.0, 0.0).solve(impulsive_start(free_pb, a0, margin, Lf, nullptr), nl));
-      if (ok(r0)) break;
+      if (options.energy_homotopy_only) break;
+      y = impulsive_start(free_pb, a, margin, Lf);
+      r = count(transfer_shooting(free_pb, a, w, 0.0, 0.0), y);
+      if (ok(r)) {
+        out.stages.push_back("bang-bang from the impulsive start (delta-v margin " + format_number(margin) +
+                             "): " + std::to_string(r.iterations) + " iterations");
+        break;
+      }
     }
-    if (!ok(r0))
-      return finish(solve::status::not_converged,
-                    "the impulsive start did not converge at a = " + format_number(a) + " nor at a = " +
-                        format_number(a0));
-    auto at_a = [&](double lambda, const Eigen::VectorXd& guess) {
-      return count(transfer_shooting(free_pb, a0 * std::pow(a / a0, lambda), 0.0, 0.0, 0.0).solve(guess, nl));
-    };
-    solve::continuation_options co;
-    co.max_steps = 40;
-    const auto cp = solve::continue_path(at_a, 0.0, 1.0, r0.y, co);
-    sum.continuation_steps += cp.steps;
-    if (!cp.success)
-      return finish(solve::status::not_converged,
-                    "thrust homotopy from a = " + format_number(a0) + " stopped at a = " +
-                        format_number(a0 * std::pow(a / a0, cp.lambda)));
-    r = cp.last;
-    r.y = cp.y;
-    out.stages.push_back("impulsive start at a = " + format_number(a0) + ", thrust homotopy to a = " +
-                         format_number(a) + ": " + std::to_string(cp.steps) + " steps");
+    std::string failures = "impulsive start and thrust homotopy skipped (energy_homotopy_only)";
+    if (!ok(r) && !options.energy_homotopy_only) {
+      // Thrust homotopy from the acceleration a0 at which the first burn spans about one radian of
+      // the departure orbit: there the switching windows are wide, the impulsive start lies in the
+      // basin of the bang-bang shooting, and the burns keep their number along the path in a
+      // (they shorten like 1 / a).
+      const double a0 = start_thrust(free_pb);
+      solve::nonlinear_result r0;
+      for (const double margin : margins) {
+        r0 = count(transfer_shooting(free_pb, a0, w, 0.0, 0.0), impulsive_start(free_pb, a0, margin, Lf));
+        if (ok(r0)) break;
+      }
+      if (ok(r0)) {
+        solve::continuation_options co;
+        co.max_steps = 40;
+        const auto cp = solve::continue_path(
+            [&](double lambda, const Eigen::VectorXd& guess) {
+              return count(transfer_shooting(free_pb, a0 * std::pow(a / a0, lambda), w, 0.0, 0.0), guess);
+            },
+            0.0, 1.0, r0.y, co);
+        sum.continuation_steps += cp.steps;
+        if (cp.success) {
+          r = cp.last;
+          r.y = cp.y;
+          out.stages.push_back("impulsive start at a = " + format_number(a0) + ", thrust homotopy to a = " +
+                               format_number(a) + ": " + std::to_string(cp.steps) + " steps");
+        } else {
+          failures = "thrust homotopy from a = " + format_number(a0) + " stopped at a = " +
+                     format_number(a0 * std::pow(a / a0, cp.lambda));
+        }
+      } else {
+        failures = "the impulsive start did not converge at a = " + format_number(a) + " nor at a = " +
+                   format_number(a0);
+      }
+    }
+    if (!ok(r)) {
+      // The energy-to-fuel homotopy at 0.95 of the impulsive start's duration estimate.
+      const double T = 0.95 * impulsive_start(free_pb, a, 0.02, Lf)(Lf.i_tf);
+      path_result e;
+      for (const double eps0 : {1.0, 0.5}) {
+        e = energy_to_fuel(free_pb, a, T, eps0, count);
+        if (e.ok) break;
+        failures += "; " + e.reason;
+      }
+      if (!e.ok) return finish(solve::status::not_converged, failures);
+      out.stages.push_back(failures);
+      out.stages.insert(out.stages.end(), e.stages.begin(), e.stages.end());
+      method = "indirect shooting after the energy-to-fuel homotopy";
+      r.y = e.y;
+    }
+    y = r.y;
+    // With the duration free, a final coast lies on the target orbit (energy and angular momentum
+    // are constant on it, as are p_mu and H0): the extremals ending anywhere along it are
+    // equivalent, and the solve may stop on one of them. The transfer ends at the last cutoff.
+    if (Lf.time_free) {
+      const transfer_shooting sh(free_pb, a, w, 0.0, 0.0);
+      const z_type za = sh.z0(y);
+      const auto pr = ode::propagate(sh.sys(), sh.sys().mode_at(0.0, za), 0.0, za, sh.tf(y), sh.propagation());
+      double mag = 0.0;
+      if (!pr.switches.empty()) sh.sys().control(pr.final_mode, sh.tf(y), pr.x, &mag);
+      if (!pr.switches.empty() && !(mag > 0.0)) {
+        Eigen::VectorXd yt = y;
+        yt(Lf.i_tf) = pr.switches.back().t;
+        const auto rt = count(sh, yt);
+        if (ok(rt)) {
+          out.stages.push_back("final coast on the target orbit dropped (" +
+                               format_number(sh.tf(y) - pr.switches.back().t) + ")");
+          y = rt.y;
+        }
+      }
+    }
   }
-  y = r.y;
-  // With the duration free, a final coast lies on the target orbit (energy and angular momentum
-  // are constant on it, as are p_mu and H0): the extremals ending anywhere along it are
-  // equivalent, and the solve may stop on one of them. The transfer ends at the last cutoff.
-  auto drop_final_coast = [&](const orbit_transfer_problem& pb, Eigen::VectorXd& yy, const layout& LL) {
-    if (!LL.time_free) return;
-    const transfer_shooting sh(pb, a, 0.0, 0.0, pb.polar_angle.value_or(0.0));
-    const z_type za = sh.z0(yy);
-    const auto pr = ode::propagate(sh.sys(), sh.sys().mode_at(0.0, za), 0.0, za, sh.tf(yy), sh.propagation());
-    if (pr.switches.empty()) return;
-    double mag = 0.0;
-    sh.sys().control(pr.final_mode, sh.tf(yy), pr.x, &mag);
-    if (mag > 0.0) return;
-    Eigen::VectorXd yt = yy;
-    yt(LL.i_tf) = pr.switches.back().t;
-    const auto rt = count(sh.solve(yt, nl));
-    if (ok(rt)) {
-      yy = rt.y;
-      out.stages.push_back("final coast on the target orbit dropped (" +
-                           format_number(sh.tf(r.y) - pr.switches.back().t) + ")");
-    }
-  };
-  drop_final_coast(free_pb, y, Lf);
 
   // Stage 2: a fixed angle and/or duration, by continuation from the free solution's values.
   const layout L = layout_of(problem);
-  double T_req = 0.0, angle_req = 0.0;
-  if (problem.duration || problem.polar_angle) {
-    const transfer_shooting sh_free(free_pb, a, 0.0, 0.0, 0.0);
+  double T_req = problem.duration.value_or(0.0), angle_req = 0.0;
+  if ((problem.duration && !energy) || problem.polar_angle) {
+    const transfer_shooting sh_free(free_pb, a, w, T_req, 0.0);
     const z_type za = sh_free.z0(y);
-    ode::hybrid_options o = sh_free.propagation();
-    const auto prop = ode::propagate(sh_free.sys(), sh_free.sys().mode_at(0.0, za), 0.0, za, sh_free.tf(y), o);
+    const auto prop = ode::propagate(sh_free.sys(), sh_free.sys().mode_at(0.0, za), 0.0, za, sh_free.tf(y),
+                                     sh_free.propagation());
     const double T0 = sh_free.tf(y), angle0 = prop.x(polar::theta) - za(polar::theta);
     T_req = problem.duration.value_or(T0);
     angle_req = problem.polar_angle.value_or(angle0);
@@ -520,7 +718,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     if (L.departure_free) y1(L.i_f0) = y(Lf.i_f0);
     auto at_l = [&](double lambda, const Eigen::VectorXd& guess) {
       const double T = T0 + lambda * (T_req - T0), ang = angle0 + lambda * (angle_req - angle0);
-      return count(transfer_shooting(problem, a, 0.0, T, ang).solve(guess, nl));
+      return count(transfer_shooting(problem, a, w, T, ang), guess);
     };
     // The first member is the free solution itself, up to the gauge of the free-problem
     // equations; solve it first.
@@ -537,7 +735,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   }
 
   // The solution with its evidence.
-  const transfer_shooting fin(problem, a, 0.0, T_req, angle_req);
+  const transfer_shooting fin(problem, a, w, T_req, angle_req);
   Eigen::VectorXd F;
   if (!fin.residual(y, F, nullptr))
     return finish(solve::status::not_converged, "the final propagation failed");
@@ -554,7 +752,8 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   const z_type zb = out.extremal.flow.x;
   out.polar_angle = zb(polar::theta) - za(polar::theta);
   out.final_mass = 1 / zb(polar::mu);
-  out.cost = 1 - out.final_mass;
+  // Energy: the engine's cost (1/2) int |u|^2 by Gauss-Legendre quadrature over every step.
+  out.cost = energy ? out.extremal.cost : 1 - out.final_mass;
   out.delta_v = c * std::log(zb(polar::mu));
   // Burns and switches from the modes of the segments (the throttle applied).
   const auto& segs = out.extremal.flow.segments;
@@ -562,21 +761,23 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   // of the transfer, not a switch.
   for (const auto& sw : out.extremal.switches)
     if (sw.t < bc.tf - 1e-9 * (1 + bc.tf)) out.switch_times.push_back(sw.t);
-  for (const auto& seg : segs) {
-    if (seg.trajectory.steps().empty()) continue;
-    double mag = 0.0;
-    const z_type z_begin = seg.trajectory.steps().front().x;
-    fin.sys().control(seg.mode, seg.trajectory.t_begin(), z_begin, &mag);
-    if (!(mag > 0.0) || seg.trajectory.t_end() <= seg.trajectory.t_begin()) continue;
-    const z_type z_end = seg.trajectory.x_end();
-    burn b{seg.trajectory.t_begin(), seg.trajectory.t_end(),
-           c * std::log(z_end(polar::mu) / z_begin(polar::mu))};
-    if (!out.burns.empty() && std::abs(out.burns.back().end - b.start) < 1e-14) {
-      out.burns.back().end = b.end;  // one burn split by a step-size boundary
-      out.burns.back().delta_v += b.delta_v;
+  auto append = [](std::vector<burn>& list, const burn& b) {
+    if (!list.empty() && std::abs(list.back().end - b.start) < 1e-14) {
+      list.back().end = b.end;  // one arc split by a step-size boundary or a change of piece
+      list.back().delta_v += b.delta_v;
     } else {
-      out.burns.push_back(b);
+      list.push_back(b);
     }
+  };
+  const pmp::scalar_law& law = fin.sys().law(0);
+  for (const auto& seg : segs) {
+    if (seg.trajectory.steps().empty() || seg.trajectory.t_end() <= seg.trajectory.t_begin()) continue;
+    const pmp::scalar_law::piece& pc = law.at(system::piece(seg.mode, 0));
+    if (pc.b == 0.0 && pc.a == 0.0) continue;  // coast
+    const z_type z_begin = seg.trajectory.steps().front().x, z_end = seg.trajectory.x_end();
+    const burn b{seg.trajectory.t_begin(), seg.trajectory.t_end(), c * std::log(z_end(polar::mu) / z_begin(polar::mu))};
+    append(out.burns, b);
+    if (pc.b == 0.0 && pc.a == law.hi()) append(out.saturated_arcs, b);
   }
   transfer_checks& ch = out.checks;
   ch.boundary_residuals = F;
@@ -585,7 +786,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   ch.lambda_theta = za(n + polar::theta);
   ch.max_condition_violation = out.extremal.max_condition_violation;
   ch.switching_residual = out.extremal.switching_residual;
-  ch.departure_switching = fin.sys().switching(0.0, za)(0) - 1 / c;
+  ch.departure_switching = fin.sys().switching(0.0, za)(0) - w.l1;
   sum.residual_norm = F.norm();
   sum.hamiltonian_drift = ch.hamiltonian_drift;
   sum.max_condition_violation = ch.max_condition_violation;
@@ -596,8 +797,9 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   if (L.time_free && !(std::abs(ch.hamiltonian) <= 1e-8))
     return finish(solve::status::not_converged,
                   "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");
-  return finish(solve::status::optimal, "indirect shooting from the impulsive two-burn start");
+  return finish(solve::status::optimal, method);
 }
+
 
 std::vector<high_thrust_row> high_thrust_table(const orbit_transfer_problem& problem,
                                                const std::vector<double>& a_values) {

@@ -175,15 +175,21 @@ io::report max_radius_report(const io::json& doc, io::key_reader& keys, const st
   return r;
 }
 
-// Minimum fuel between two coplanar orbits (thrust/orbit_transfer.hpp).
-io::report fuel_report(const io::json& doc, io::key_reader& keys, const std::string& form, const std::string& throttle) {
+// Minimum fuel or minimum energy between two coplanar orbits (thrust/orbit_transfer.hpp).
+io::report transfer_report(const io::json& doc, io::key_reader& keys, const std::string& criterion,
+                           const std::string& form, const std::string& throttle) {
+  const bool energy = criterion == "energy";
   if (form != "polar")
-    throw_input_error(context, "formulation", "'polar' for criterion fuel (the orbit-transfer solver shoots in "
-                      "the polar coordinates of section 3)", "'" + form + "'");
+    throw_input_error(context, "formulation", "'polar' for criterion " + criterion + " (the orbit-transfer solver "
+                      "shoots in the polar coordinates of section 3)", "'" + form + "'");
   if (throttle != "bang_bang")
-    throw_input_error(context, "throttle", "'bang_bang' for criterion fuel (the coasts are the point)",
+    throw_input_error(context, "throttle",
+                      energy ? "'bang_bang' (the default) for criterion energy (the throttle is the maximiser "
+                               "sat(sigma), with coasts where it is 0 and full thrust where it saturates)"
+                             : "'bang_bang' for criterion fuel (the coasts are the point)",
                       "'" + throttle + "'");
   orbit_transfer_problem pb;
+  if (energy) pb.criterion = transfer_criterion::energy;
   pb.engine.a = keys.number("a", 1e-9, 1e3, pb.engine.a);
   pb.engine.c = keys.number("c", 1e-9, 1e6, pb.engine.c);
   keys.ignore("initial_orbit");
@@ -221,8 +227,9 @@ io::report fuel_report(const io::json& doc, io::key_reader& keys, const std::str
   auto orbit_json = [](const orbit_spec& o) {
     return io::json{{"apocenter", o.alpha()}, {"pericenter", o.beta()}, {"energy", o.q()}, {"angular_momentum", o.k()}};
   };
-  r.fields = {{"criterion", "fuel"},
-              {"objective", "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
+  r.fields = {{"criterion", criterion},
+              {"objective", energy ? "minimise (1/2) int |u|^2 dt with |u| <= a (u the thrust over the reference weight)"
+                                   : "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
               {"formulation", form},
               {"throttle", throttle},
               {"a", pb.engine.a},
@@ -249,6 +256,10 @@ io::report fuel_report(const io::json& doc, io::key_reader& keys, const std::str
   r.fields["polar_angle"] = s.polar_angle;
   r.fields["departure_true_anomaly"] = s.departure_true_anomaly;
   r.fields["burns"] = burns;
+  io::json saturated = io::json::array();
+  for (const auto& b : s.saturated_arcs) saturated.push_back({{"start", b.start}, {"end", b.end}, {"delta_v", b.delta_v}});
+  r.fields["saturated_arcs"] = saturated;
+  if (energy) r.fields["propellant"] = 1 - s.final_mass;
   r.fields["switch_times"] = s.switch_times;
   const auto& k = s.checks;
   r.fields["pmp_checks"] = {{"boundary_residual", k.boundary_residuals.norm()},
@@ -308,10 +319,11 @@ orbit_spec read_orbit(const io::json& doc, const std::string& key) {
 io::report solve_file(const io::json& doc) {
   io::key_reader keys(doc, context);
   keys.ignore("problem");
-  const std::string criterion = keys.choice("criterion", {"fuel", "final_radius"});
+  const std::string criterion = keys.choice("criterion", {"fuel", "energy", "final_radius"});
   const std::string form = keys.choice("formulation", {"polar", "huv"}, "polar");
   const std::string throttle = keys.choice("throttle", {"bang_bang", "always_on"}, "bang_bang");
-  return criterion == "fuel" ? fuel_report(doc, keys, form, throttle) : max_radius_report(doc, keys, form, throttle);
+  return criterion == "final_radius" ? max_radius_report(doc, keys, form, throttle)
+                                     : transfer_report(doc, keys, criterion, form, throttle);
 }
 
 }  // namespace primer::thrust

@@ -224,56 +224,74 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
   EXPECT_LT(rows.back().delta_v - dv_h, 1e-5);
 }
 
-// Feasible neighbours of the found control: the steering angle perturbed by a smooth bump on one
-// burn, the terminal circle restored by Newton on the three free switch times (end of burn 1,
-// start and end of burn 2; finite-difference Jacobian), flown on the equations of motion above.
-// Each neighbour burns longer (the final mass is 1 - (a/c) x burn time), and by a second-order
-// amount.
+// A feasible neighbour of the found control: the steering angle perturbed by the smooth bump
+// delta sin(pi (t - ws) / (we - ws)) on burn `which`, the terminal circle rb restored by
+// Gauss-Newton (minimum-norm steps when there are more free switch times than the three terminal
+// conditions) on every switch time but the departure (finite-difference Jacobian), flown on the
+// equations of motion above. Returns the change of the total burn time (the final mass is
+// 1 - (a/c) x burn time), or NaN when the terminal miss stays above 1e-8.
+double neighbour_burn_increase(const orbit_transfer_solution& s, double a, double c, double rb, int which,
+                               double delta) {
+  const std::vector<double> t_opt = burn_times(s);
+  auto total = [](const std::vector<double>& t) {
+    double b = 0.0;
+    for (std::size_t k = 0; k + 1 < t.size(); k += 2) b += t[k + 1] - t[k];
+    return b;
+  };
+  const double ws = t_opt[2 * which], we = t_opt[2 * which + 1];
+  auto dir = [&](double t) {
+    const double bump = (t > ws && t < we) ? delta * std::sin(pi * (t - ws) / (we - ws)) : 0.0;
+    return direction(s, t, bump);
+  };
+  const int m = static_cast<int>(t_opt.size()) - 1;  // free switch times
+  auto times = [&](const Eigen::VectorXd& v) {
+    std::vector<double> t{0.0};
+    for (int k = 0; k < m; ++k) t.push_back(v(k));
+    return t;
+  };
+  auto miss = [&](const Eigen::VectorXd& v) {
+    const vec5 x = fly_program(s, times(v), a, c, dir);
+    return Eigen::Vector3d(x(polar::r) - rb, x(polar::u_r), x(polar::u_theta) - 1 / std::sqrt(rb));
+  };
+  Eigen::VectorXd v(m);
+  for (int k = 0; k < m; ++k) v(k) = t_opt[k + 1];
+  // The best iterate is kept: below about 1e-8 the miss jitters with the flight's event location
+  // and the finite-difference steps no longer converge monotonically.
+  Eigen::VectorXd best = v;
+  double best_miss = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < 8; ++it) {
+    const Eigen::Vector3d e = miss(v);
+    if (e.norm() < best_miss) {
+      best_miss = e.norm();
+      best = v;
+    }
+    if (e.norm() < 1e-10) break;
+    Eigen::MatrixXd J(3, m);
+    for (int j = 0; j < m; ++j) {
+      Eigen::VectorXd vp = v;
+      vp(j) += 1e-6;  // above the integrator's noise (~1e-12 in the miss)
+      J.col(j) = (miss(vp) - e) / 1e-6;
+    }
+    v -= J.transpose() * (J * J.transpose()).partialPivLu().solve(e);
+  }
+  if (!(best_miss < 1e-8)) return std::numeric_limits<double>::quiet_NaN();
+  return total(times(best)) - total(t_opt);
+}
+
+// Feasible neighbours of the found control (neighbour_burn_increase): each burns longer, by a
+// second-order amount.
 TEST(OrbitTransfer, FeasibleNeighboursBurnLonger) {
   const auto& s = circle_solution();
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
-  const double a = 0.1, c = 1.0, rb = 1.5;
-  const std::vector<double> t_opt = burn_times(s);
-  const double burn_opt = t_opt[1] - t_opt[0] + t_opt[3] - t_opt[2];
   for (const int which : {0, 1}) {
     double increase[2];
     for (const double delta : {0.05, -0.05}) {
-      const double ws = t_opt[2 * which], we = t_opt[2 * which + 1];
-      auto dir = [&](double t) {
-        const double bump = (t > ws && t < we) ? delta * std::sin(pi * (t - ws) / (we - ws)) : 0.0;
-        return direction(s, t, bump);
-      };
-      auto miss = [&](const Eigen::Vector3d& v) {
-        const vec5 x = fly_program(s, {0.0, v(0), v(1), v(2)}, a, c, dir);
-        return Eigen::Vector3d(x(polar::r) - rb, x(polar::u_r), x(polar::u_theta) - 1 / std::sqrt(rb));
-      };
-      Eigen::Vector3d v(t_opt[1], t_opt[2], t_opt[3]);
-      // The best iterate is kept: below about 1e-8 the miss jitters with the flight's event
-      // location and the finite-difference steps no longer converge monotonically.
-      Eigen::Vector3d best = v;
-      double best_miss = std::numeric_limits<double>::infinity();
-      for (int it = 0; it < 8; ++it) {
-        const Eigen::Vector3d m = miss(v);
-        if (m.norm() < best_miss) {
-          best_miss = m.norm();
-          best = v;
-        }
-        if (m.norm() < 1e-10) break;
-        Eigen::Matrix3d J;
-        for (int j = 0; j < 3; ++j) {
-          Eigen::Vector3d vp = v;
-          vp(j) += 1e-6;  // above the integrator's noise (~1e-12 in the miss)
-          J.col(j) = (miss(vp) - m) / 1e-6;
-        }
-        v -= J.partialPivLu().solve(m);
-      }
-      v = best;
-      ASSERT_LT(miss(v).norm(), 1e-8) << which << " " << delta;
-      const double burn = v(0) + v(2) - v(1);
-      std::printf("bump %g on burn %d: burn time +%.3e\n", delta, which + 1, burn - burn_opt);
-      EXPECT_GT(burn - burn_opt, 1e-6) << "burn " << which << " bump " << delta;
-      EXPECT_LT(burn - burn_opt, 1e-2) << "burn " << which << " bump " << delta;
-      increase[delta > 0 ? 0 : 1] = burn - burn_opt;
+      const double d = neighbour_burn_increase(s, 0.1, 1.0, 1.5, which, delta);
+      ASSERT_TRUE(std::isfinite(d)) << which << " " << delta;
+      std::printf("bump %g on burn %d: burn time +%.3e\n", delta, which + 1, d);
+      EXPECT_GT(d, 1e-6) << "burn " << which << " bump " << delta;
+      EXPECT_LT(d, 1e-2) << "burn " << which << " bump " << delta;
+      increase[delta > 0 ? 0 : 1] = d;
     }
     // Stationary: the increase is even in the bump's sign (no first-order term).
     EXPECT_LT(std::abs(increase[0] - increase[1]), 0.05 * increase[0]) << which;
@@ -401,6 +419,199 @@ TEST(OrbitTransfer, BadInputNamesTheField) {
   p = circles(0.1);
   p.engine.c = std::nan("");
   EXPECT_NE(input_error_message([&] { solve_orbit_transfer(p); }).find("'c'"), std::string::npos);
+}
+
+// ---- criterion energy and the energy-to-fuel homotopy -----------------------------------------
+
+orbit_transfer_problem energy_circles(double a, double c, double r2, double T) {
+  orbit_transfer_problem p;
+  p.criterion = transfer_criterion::energy;
+  p.engine = {a, c};
+  p.initial_orbit = orbit_spec::circle(1.0);
+  p.target_orbit = orbit_spec::circle(r2);
+  p.duration = T;
+  return p;
+}
+
+// The energy-optimal control of a solution at t, from its costate by the maximiser written out
+// here: |u| = min(max(sigma, 0), a) with sigma = mu |p_u| + mu^2 p_mu / c (the coefficient of |u|
+// in H; l2 = 1), along the primer p_u, eq. (3.4).
+Eigen::Vector2d energy_control(const orbit_transfer_solution& s, double t, double a, double c) {
+  const auto z = at(s, t);
+  const Eigen::Vector2d pu(z(5 + polar::u_r), z(5 + polar::u_theta));
+  const double mu = z(polar::mu);
+  const double sigma = mu * pu.norm() + mu * mu * z(5 + polar::mu) / c;
+  return std::min(std::max(sigma, 0.0), a) * pu.normalized();
+}
+
+// Flies (3.7) with that control from the solution's departure and integrates (1/2) |u|^2 beside
+// it (RKF78 at 1e-12), piece by piece between the ends of the saturated arcs (where |u| has a
+// kink, which the embedded error estimate does not see): the state at the end and the energy.
+std::pair<vec5, double> fly_energy(const orbit_transfer_solution& s, double a, double c) {
+  using vec6 = Eigen::Matrix<double, 6, 1>;
+  auto rhs = [&](double t, const vec6& y, vec6& dy) {
+    const double r = y(0), ur = y(2), ut = y(3), mu = y(4);
+    const Eigen::Vector2d u = energy_control(s, t, a, c);
+    dy << ur, ut / r, ut * ut / r - 1 / (r * r) + mu * u(0), -ur * ut / r + mu * u(1), mu * mu * u.norm() / c,
+        0.5 * u.squaredNorm();
+  };
+  vec6 y0;
+  y0 << s.x0, 0.0;
+  ode::options o;
+  o.rtol = o.atol = 1e-12;
+  std::vector<double> cuts{0.0};
+  for (const auto& b : s.saturated_arcs)
+    for (const double t : {b.start, b.end})
+      if (t > cuts.back()) cuts.push_back(t);
+  if (s.duration > cuts.back()) cuts.push_back(s.duration);
+  vec6 y = y0;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) y = ode::integrate<6>(rhs, cuts[k], y, cuts[k + 1], o).x;
+  return {y.head<5>(), y(5)};
+}
+
+// Energy between the circles 1 and 1.5 in T = 4.5 with |u| <= 0.1: the control found, flown again
+// on (3.7) by the test's own integration, reaches the target circle, and its (1/2) int |u|^2
+// integrated beside the flight is the reported cost; the thrust saturates on the reported arcs
+// and nowhere else, and never cuts off.
+TEST(OrbitTransfer, EnergyCostIsTheIntegralOfTheFlownControl) {
+  const double a = 0.1, c = 1.0;
+  const auto s = solve_orbit_transfer(energy_circles(a, c, 1.5, 4.5));
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  // The primer turns fast where it is short (|p_u| ~ 8e-3 near t = 2): the engine's propagation at
+  // rtol 1e-12 drifts H by 1.9e-9 here (2e-10 at 1e-13, measured), and the flown state below
+  // differs from it by up to 6e-7 (1.3e-7 with the engine at 1e-13).
+  EXPECT_LE(s.summary.residual_norm, 1e-9);
+  EXPECT_LE(s.checks.hamiltonian_drift, 1e-8);
+  EXPECT_LE(s.checks.max_condition_violation, 1e-12);
+  EXPECT_LE(s.checks.switching_residual, 1e-9);
+  EXPECT_TRUE(near(s.duration, 4.5, 1e-15));
+  ASSERT_EQ(s.burns.size(), 1u);  // thrust on throughout (sigma >= 0)
+  EXPECT_EQ(s.burns[0].start, 0.0);
+  EXPECT_TRUE(near(s.burns[0].end, 4.5, 1e-12));
+  ASSERT_GE(s.saturated_arcs.size(), 1u);
+  const auto [x, J] = fly_energy(s, a, c);
+  EXPECT_NEAR(x(polar::r), 1.5, 2e-6);
+  EXPECT_NEAR(x(polar::u_r), 0.0, 2e-6);
+  EXPECT_NEAR(x(polar::u_theta), 1 / std::sqrt(1.5), 2e-6);
+  EXPECT_TRUE(near(1 / x(polar::mu), s.final_mass, 1e-8));
+  EXPECT_TRUE(near(J, s.cost, 1e-8)) << J << " " << s.cost;
+  std::printf("energy 1 -> 1.5, T = 4.5, a = 0.1: cost %.12g (flown %.12g), %zu saturated arcs, dv %.8f\n", s.cost,
+              J, s.saturated_arcs.size(), s.delta_v);
+  for (int k = 1; k < 400; ++k) {
+    const double t = s.duration * k / 400, m = energy_control(s, t, a, c).norm();
+    bool sat = false;
+    for (const auto& b : s.saturated_arcs) sat = sat || (t > b.start + 1e-9 && t < b.end - 1e-9);
+    if (sat) EXPECT_NEAR(m, a, 1e-12) << t;
+    EXPECT_GT(m, 0.0) << t;
+  }
+  // More delta-v than Hohmann's: the impulsive bound.
+  EXPECT_GT(s.delta_v, hohmann(1.0, 1.5));
+}
+
+// With a thrust bound that is never reached (a = 10) and a nearly constant mass (c = 1e4), the
+// energy problem is the unbounded power-limited one; for the circles 1 -> 1 + lambda its cost
+// tends to Gobetz's linear-theory cost, seed 000 eq. 3.75 (written out here), to first order in
+// lambda: the relative difference halves with lambda.
+TEST(OrbitTransfer, EnergyWithAnUnreachedBoundIsGobetzsLinearCost) {
+  const double T = 3 * pi / 2;
+  auto gobetz = [&](double lambda) {
+    const double sh = std::sin(T / 2);
+    return lambda * lambda * (5 * T + 3 * std::sin(T)) / (8 * (5 * T * T + 3 * T * std::sin(T) - 32 * sh * sh));
+  };
+  double rel[2];
+  int k = 0;
+  for (const double lambda : {0.02, 0.01}) {
+    const auto s = solve_orbit_transfer(energy_circles(10.0, 1e4, 1 + lambda, T));
+    ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+    EXPECT_TRUE(s.saturated_arcs.empty());
+    rel[k] = s.cost / gobetz(lambda) - 1;
+    std::printf("lambda %g: cost %.10e, eq. 3.75 %.10e, relative difference %.3e\n", lambda, s.cost, gobetz(lambda),
+                rel[k]);
+    ++k;
+  }
+  EXPECT_LT(std::abs(rel[0]), 0.1);
+  EXPECT_GT(std::abs(rel[0] / rel[1]), 1.8);
+  EXPECT_LT(std::abs(rel[0] / rel[1]), 2.2);
+}
+
+TEST(OrbitTransfer, EnergyNeedsTheDuration) {
+  using primer::test::input_error_message;
+  orbit_transfer_problem p = energy_circles(0.1, 1.0, 1.5, 4.5);
+  p.duration.reset();
+  const std::string m = input_error_message([&] { solve_orbit_transfer(p); });
+  EXPECT_NE(m.find("'duration' must be a number > 0 for criterion energy"), std::string::npos) << m;
+  EXPECT_NE(m.find("got free"), std::string::npos) << m;
+}
+
+// The energy-to-fuel homotopy alone (the impulsive start skipped) ends on the solution the direct
+// start finds: same final mass, same burns.
+TEST(OrbitTransfer, EnergyToFuelHomotopyEndsOnTheDirectSolution) {
+  const auto& d = circle_solution();
+  ASSERT_EQ(d.summary.status, solve::status::optimal) << d.summary.reason;
+  orbit_transfer_options o;
+  o.energy_homotopy_only = true;
+  const auto s = solve_orbit_transfer(circles(0.1), o);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  bool homotopy = false;
+  for (const auto& st : s.stages) homotopy = homotopy || st.find("energy-to-fuel homotopy") != std::string::npos;
+  EXPECT_TRUE(homotopy);
+  expect_pmp_checks(s);
+  EXPECT_TRUE(near(s.final_mass, d.final_mass, 1e-10));
+  ASSERT_EQ(s.burns.size(), d.burns.size());
+  for (std::size_t k = 0; k < s.burns.size(); ++k) {
+    EXPECT_NEAR(s.burns[k].start, d.burns[k].start, 1e-6) << k;
+    EXPECT_NEAR(s.burns[k].end, d.burns[k].end, 1e-6) << k;
+  }
+}
+
+// Checks a fuel solution between the circles 1 and rb independently: more delta-v than Hohmann's
+// (vis-viva), the control flown again on (3.7) reaches the circle, the mass is 1 - (a/c) x burn
+// time, and bumped steering on each burn, the circle restored, burns longer.
+void expect_independently_optimal(const orbit_transfer_solution& s, double a, double c, double rb) {
+  EXPECT_GT(s.delta_v, hohmann(1.0, rb));
+  const vec5 x = fly_program(s, burn_times(s), a, c, [&](double t) { return direction(s, t); });
+  EXPECT_NEAR(x(polar::r), rb, 1e-7);
+  EXPECT_NEAR(x(polar::u_r), 0.0, 1e-7);
+  EXPECT_NEAR(x(polar::u_theta), 1 / std::sqrt(rb), 1e-7);
+  double burning = 0.0;
+  for (const auto& b : s.burns) burning += b.end - b.start;
+  EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-11));
+  for (int which = 0; which < static_cast<int>(s.burns.size()); ++which) {
+    const double d = neighbour_burn_increase(s, a, c, rb, which, 0.05);
+    EXPECT_TRUE(std::isfinite(d)) << which;
+    EXPECT_GT(d, 0.0) << "burn " << which;
+    std::printf("  bump 0.05 on burn %d: burn time %+.3e\n", which + 1, d);
+  }
+}
+
+// A case of the coverage sweep that neither the impulsive start nor the thrust homotopy solves
+// (circle 1 -> 2, a = 0.3, c = 0.3: short burns with a large mass flow): optimal by the
+// energy-to-fuel homotopy, and optimal by the independent checks above.
+TEST(OrbitTransfer, FormerlyFailingCaseSolvedByTheEnergyToFuelHomotopy) {
+  orbit_transfer_problem p = circles(0.3);
+  p.engine.c = 0.3;
+  p.target_orbit = orbit_spec::circle(2.0);
+  const auto s = solve_orbit_transfer(p);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  bool homotopy = false;
+  for (const auto& st : s.stages) homotopy = homotopy || st.find("energy-to-fuel homotopy") != std::string::npos;
+  EXPECT_TRUE(homotopy);
+  expect_pmp_checks(s);
+  EXPECT_EQ(s.burns.size(), 2u);
+  expect_independently_optimal(s, 0.3, 0.3, 2.0);
+}
+
+// A three-burn extremal (circle 1 -> 3, a = 0.03, c = 0.3, found by the impulsive start): the
+// independent checks above.
+TEST(OrbitTransfer, ThreeBurnTransferCheckedIndependently) {
+  orbit_transfer_problem p = circles(0.03);
+  p.engine.c = 0.3;
+  p.target_orbit = orbit_spec::circle(3.0);
+  const auto s = solve_orbit_transfer(p);
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  ASSERT_EQ(s.burns.size(), 3u);
+  expect_pmp_checks(s);
+  expect_independently_optimal(s, 0.03, 0.3, 3.0);
 }
 
 }  // namespace

@@ -48,8 +48,35 @@
 // the switching events; if that fails, a homotopy in the thrust a from the value at which the first
 // burn spans one radian (wide switching windows). A fixed duration or angle is then reached
 // by continuation from the free solution.
+// If both fail: the energy-to-fuel homotopy (below) at a fixed duration, then the duration
+// released.
 // Covered: burn arcs from about 5 degrees up (a <= 1 for the circles 1 -> 1.5 with c = 1; a = 2
 // ends not_converged), two-burn transfers.
+//
+// Energy criterion (criterion::energy): minimise (1/2) int |u|^2 dt with |u| <= a, same dynamics
+// (3.7), boundary conditions and transversality as fuel (they do not involve the running cost),
+// the duration fixed (with it free the infimum 0 is approached as the duration grows: many short
+// burns at the apses). The magnitude law is scalar_law(0, a, l1 = 0, l2 = 1): |u| = sat(sigma, 0,
+// a) along the primer (3.4) (the homotopy's member eps = 1 below is the same problem with the cost
+// and the costate scaled by 1 / (a c), saturating at sigma = 1/c, the fuel threshold). Since p_mu >= 0 (p_mu(b) = 0 and p_mu' = -|u| (|p_u| + 2 mu p_mu / c)) and
+// sigma = mu |p_u| + mu^2 p_mu / c >= 0, the engine never cuts off: one thrust arc with saturated
+// sub-arcs. Automatic start: continuation in the target orbit, from the departure orbit (where the
+// extremal is u = 0 and the shooting equations are nearly linear in the costate) to the target:
+// intermediate targets interpolate the apsides (circles of interpolated radius when both orbits
+// are circles); the first member (5 % of the way) is solved from a small costate guess by Powell's
+// method (its first step is the linear-quadratic solution about the departure orbit). A fixed
+// polar angle by continuation from the angle-free solution, as for fuel.
+//
+// Energy-to-fuel homotopy: the running cost (1/c) [(1 - eps) |u| + eps |u|^2 / (2 a)], i.e. the
+// magnitude law l1 = (1 - eps) / c, l2 = eps / (a c): |u| = 0 for sigma <= (1 - eps)/c, linear,
+// and a for sigma >= 1/c whatever eps (the saturation threshold is the fuel threshold), so the
+// thrust set of each member contains the fuel burns and shrinks onto them as eps -> 0. Path: the
+// duration fixed at the impulsive start's estimate T (half the transfer ellipse's period plus the
+// burns, times 0.95, so that H > 0 along the path: a shorter-than-optimal duration leaves no coast
+// on the departure or target circle, whose position would be undetermined with the angle free),
+// eps = 1 by the energy start above, eps from 1 to 1e-4 geometrically by solve::continue_path,
+// then the bang-bang law (eps = 0) at that T, then the duration released (the free problem's
+// shooting from that solution, T its guess).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
@@ -93,7 +120,13 @@ struct departure_state {
   double r = 1.0, theta = 0.0, u_r = 0.0, u_theta = 1.0;
 };
 
+enum class transfer_criterion {
+  fuel,    // minimise the propellant (eqs. 3.16-3.17)
+  energy,  // minimise (1/2) int |u|^2 dt, |u| <= a; the duration must be given
+};
+
 struct orbit_transfer_problem {
+  transfer_criterion criterion = transfer_criterion::fuel;
   rocket engine{0.1, 1.0};  // a, c of seed section 2
   orbit_spec initial_orbit = orbit_spec::circle(1.0);
   orbit_spec target_orbit = orbit_spec::circle(1.5);
@@ -128,12 +161,13 @@ struct orbit_transfer_solution {
   solve::summary summary;
   double final_mass = 0.0;   // M(b) / M*, departure mass 1
   double delta_v = 0.0;      // c ln(M(a) / M(b))
-  double cost = 0.0;         // propellant 1 - final_mass
+  double cost = 0.0;         // fuel: propellant 1 - final_mass; energy: (1/2) int |u|^2 dt
   double duration = 0.0;     // t(b) - t(a)
   double polar_angle = 0.0;  // theta(b) - theta(a)
   double departure_true_anomaly = 0.0;  // of the departure point on initial_orbit (0 on a circle)
   double impulsive_delta_v = 0.0;  // the two-impulse apse-to-apse transfer of the start
-  std::vector<burn> burns;
+  std::vector<burn> burns;           // thrust arcs (|u| > 0)
+  std::vector<burn> saturated_arcs;  // arcs at |u| = a (the burns themselves for fuel)
   std::vector<double> switch_times;
   transfer_checks checks;
   vec5 x0 = vec5::Zero();        // departure state
@@ -142,9 +176,16 @@ struct orbit_transfer_solution {
   std::vector<std::string> stages;
 };
 
-// Solves the problem by the indirect engine with the automatic start described above.
+// Solves the problem (fuel or energy) by the indirect engine with the automatic start described
+// above.
 // Numerical failure is a status with a reason.
-orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem);
+struct orbit_transfer_options {
+  // Fuel: skip the impulsive start and the thrust homotopy, start by the energy-to-fuel homotopy
+  // (to compare the two routes on one problem).
+  bool energy_homotopy_only = false;
+};
+orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem,
+                                             const orbit_transfer_options& options = {});
 
 // Closed forms for the impulsive limit (vis-viva; used for the start and reported, and checked
 // against an independent computation in the tests).
