@@ -202,6 +202,14 @@ layout layout_of(const orbit_transfer_problem& pb) {
   return L;
 }
 
+// The departure orbit, or the osculating orbit of a fixed departure point.
+orbit_spec departure_orbit(const orbit_transfer_problem& pb) {
+  if (!pb.initial_state) return pb.initial_orbit;
+  const departure_state& s = *pb.initial_state;
+  const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+  return orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
+}
+
 // The running cost l1 |u| + (l2 / 2) |u|^2 of the magnitude law (pmp::scalar_law on [0, a]).
 struct weights {
   double l1 = 0.0, l2 = 0.0;
@@ -352,14 +360,6 @@ class transfer_shooting {
 };
 
 // The start from the impulsive transfer at thrust a: y and a summary of it.
-// The departure orbit, or the osculating orbit of a fixed departure point.
-orbit_spec departure_orbit(const orbit_transfer_problem& pb) {
-  if (!pb.initial_state) return pb.initial_orbit;
-  const departure_state& s = *pb.initial_state;
-  const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
-  return orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
-}
-
 Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L) {
   const double c = pb.engine.c;
   const orbit_spec from = departure_orbit(pb);
@@ -553,18 +553,54 @@ path_result energy_to_fuel(const orbit_transfer_problem& free_pb, double a, doub
     };
     const double sign = h_of(rb.y) > 0 ? 1.0 : -1.0;
     const double T_far = sign > 0 ? 2 * T : 0.5 * T;
+    // The last two members of the path bracket H = 0; Illinois regula falsi on H(T) inside the
+    // bracket (each member solved from the nearer end's solution), then the release there, where
+    // the fixed-duration extremal is the free one (H = 0 is (3.21)).
+    struct member {
+      double T = 0.0, H = 0.0;
+      Eigen::VectorXd y;
+    };
+    member lo{T, h_of(rb.y), rb.y}, hi = lo;
     const auto ct = solve::continue_path(
         [&](double lambda, const Eigen::VectorXd& guess) { return fuel_at(T + lambda * (T_far - T), guess); }, 0.0, 1.0,
-        rb.y, co, [&](double, const Eigen::VectorXd& yT) { return sign * h_of(yT) <= 0.0; });
+        rb.y, co, [&](double lambda, const Eigen::VectorXd& yT) {
+          lo = hi;
+          hi = {T + lambda * (T_far - T), h_of(yT), yT};
+          return sign * hi.H <= 0.0;
+        });
     solver.sum.continuation_steps += ct.steps;
-    const double T1 = T + ct.lambda * (T_far - T);
-    if (ct.success) rf = release(T1, ct.y);
-    if (!ct.success || !accepted(rf)) {
+    bool found = ct.success && sign * hi.H <= 0.0;
+    member best = std::abs(hi.H) < std::abs(lo.H) ? hi : lo;
+    int side = 0;
+    for (int it = 0; found && it < 20 && std::abs(best.H) > 1e-11; ++it) {
+      // The end kept at the last step weighs half (Illinois' variant of regula falsi).
+      const double wl = side == 1 ? 0.5 : 1.0, wh = side == -1 ? 0.5 : 1.0;
+      const double Tn = (wh * hi.H * lo.T - wl * lo.H * hi.T) / (wh * hi.H - wl * lo.H);
+      const member& near_end = std::abs(Tn - lo.T) < std::abs(Tn - hi.T) ? lo : hi;
+      const auto rn = fuel_at(Tn, near_end.y);
+      if (!accepted(rn)) {
+        found = false;
+        break;
+      }
+      const member m{Tn, h_of(rn.y), rn.y};
+      if (sign * m.H > 0) {
+        lo = m;
+        side = -1;
+      } else {
+        hi = m;
+        side = 1;
+      }
+      best = m;
+    }
+    // Where the path stopped short of H = 0, the release is tried from its last member.
+    const double T1 = best.T;
+    rf = release(T1, best.y);
+    if (!accepted(rf)) {
       out.reason = "the fuel solution at duration " + format_number(T) +
                    " does not restart the free-duration problem, nor at duration " + format_number(T1);
       return out;
     }
-    out.stages.push_back("fixed-duration fuel continued to duration " + format_number(T1) + " (H changes sign)");
+    out.stages.push_back("fixed-duration fuel continued to duration " + format_number(T1) + " (H = 0)");
   }
   out.stages.push_back("bang-bang, then the duration released: " + std::to_string(rb.iterations + rf.iterations) +
                        " iterations");
