@@ -2,7 +2,9 @@
 // r = 1 and r = 1.5 (a = 0.1, c = 1), solved with the automatic start (impulsive apse-to-apse
 // transfer, its closed-form primer, bang-bang shooting with the burns found from the switching
 // events). Target: <= 20 ms per solve. Counters: burns found, delta-v, and the solve's own
-// breakdown (Newton iterations, shooting evaluations).
+// breakdown (Newton iterations, shooting evaluations). Also the minimum-energy transfer between
+// the same circles in the fixed duration 4.5 (|u| <= 0.1, c = 1; examples/thrust/
+// circle_to_circle_energy.yaml), solved by the target continuation from the departure circle.
 #include <benchmark/benchmark.h>
 
 #include "primer/thrust/orbit_transfer.hpp"
@@ -28,5 +30,26 @@ void bm_thrust_coast_thrust(benchmark::State& state) {
   state.counters["optimal"] = s.summary.status == primer::solve::status::optimal ? 1 : 0;
 }
 BENCHMARK(bm_thrust_coast_thrust)->Unit(benchmark::kMillisecond);
+
+void bm_thrust_energy(benchmark::State& state) {
+  orbit_transfer_problem p;
+  p.criterion = transfer_criterion::energy;
+  p.engine = {0.1, 1.0};
+  p.initial_orbit = orbit_spec::circle(1.0);
+  p.target_orbit = orbit_spec::circle(1.5);
+  p.duration = 4.5;
+  orbit_transfer_solution s;
+  for (auto _ : state) {
+    s = solve_orbit_transfer(p);
+    benchmark::DoNotOptimize(s.cost);
+  }
+  state.counters["saturated_arcs"] = static_cast<double>(s.saturated_arcs.size());
+  state.counters["cost"] = s.cost;
+  state.counters["iterations"] = s.summary.iterations;
+  state.counters["evaluations"] = s.summary.evaluations;
+  state.counters["continuation_steps"] = s.summary.continuation_steps;
+  state.counters["optimal"] = s.summary.status == primer::solve::status::optimal ? 1 : 0;
+}
+BENCHMARK(bm_thrust_energy)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -227,7 +227,7 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
 // A feasible neighbour of the found control: the steering angle perturbed by the smooth bump
 // delta sin(pi (t - ws) / (we - ws)) on burn `which`, the terminal circle rb restored by
 // Gauss-Newton (minimum-norm steps when there are more free switch times than the three terminal
-// conditions) on every switch time but the departure (finite-difference Jacobian), flown on the
+// conditions) on every switch time but the first burn's start (finite-difference Jacobian), flown on the
 // equations of motion above. Returns the change of the total burn time (the final mass is
 // 1 - (a/c) x burn time), or NaN when the terminal miss stays above 1e-8.
 double neighbour_burn_increase(const orbit_transfer_solution& s, double a, double c, double rb, int which,
@@ -245,7 +245,7 @@ double neighbour_burn_increase(const orbit_transfer_solution& s, double a, doubl
   };
   const int m = static_cast<int>(t_opt.size()) - 1;  // free switch times
   auto times = [&](const Eigen::VectorXd& v) {
-    std::vector<double> t{0.0};
+    std::vector<double> t{t_opt[0]};
     for (int k = 0; k < m; ++k) t.push_back(v(k));
     return t;
   };
