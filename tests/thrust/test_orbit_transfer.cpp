@@ -543,6 +543,36 @@ TEST(OrbitTransfer, EnergyNeedsTheDuration) {
   EXPECT_NE(m.find("got free"), std::string::npos) << m;
 }
 
+// Energy with the other boundary conditions (T = 6): a prescribed polar angle 0.3 rad beyond the
+// free one costs more and is met; an elliptic target (1.8, 1.4) is reached by the flown control,
+// (3.14)-(3.15) with q, k from (3.12)-(3.13) written here; a fixed departure point on the unit
+// circle gives the circle's cost.
+TEST(OrbitTransfer, EnergyAngleEllipseAndFixedPoint) {
+  const auto f = solve_orbit_transfer(energy_circles(0.1, 1.0, 1.5, 6.0));
+  ASSERT_EQ(f.summary.status, solve::status::optimal) << f.summary.reason;
+  EXPECT_EQ(f.checks.lambda_theta, 0.0);
+  orbit_transfer_problem p = energy_circles(0.1, 1.0, 1.5, 6.0);
+  p.polar_angle = f.polar_angle + 0.3;
+  const auto fa = solve_orbit_transfer(p);
+  ASSERT_EQ(fa.summary.status, solve::status::optimal) << fa.summary.reason;
+  EXPECT_NEAR(fa.polar_angle, f.polar_angle + 0.3, 1e-9);
+  EXPECT_GT(fa.cost, f.cost);
+  EXPECT_GT(std::abs(fa.checks.lambda_theta), 1e-6);
+  p = energy_circles(0.1, 1.0, 1.5, 6.0);
+  p.target_orbit = orbit_spec::apsides(1.8, 1.4);
+  const auto fe = solve_orbit_transfer(p);
+  ASSERT_EQ(fe.summary.status, solve::status::optimal) << fe.summary.reason;
+  const auto [x, J] = fly_energy(fe, 0.1, 1.0);
+  EXPECT_NEAR(0.5 * (x(2) * x(2) + x(3) * x(3)) - 1 / x(0), -1 / 3.2, 2e-6);
+  EXPECT_NEAR(x(0) * x(3), std::sqrt(2 * 1.8 * 1.4 / 3.2), 2e-6);
+  EXPECT_TRUE(near(J, fe.cost, 1e-8));
+  p = energy_circles(0.1, 1.0, 1.5, 6.0);
+  p.initial_state = departure_state{1.0, 0.3, 0.0, 1.0};
+  const auto fp = solve_orbit_transfer(p);
+  ASSERT_EQ(fp.summary.status, solve::status::optimal) << fp.summary.reason;
+  EXPECT_TRUE(near(fp.cost, f.cost, 1e-9));
+}
+
 // The energy-to-fuel homotopy alone (the impulsive start skipped) ends on the solution the direct
 // start finds: same final mass, same burns.
 TEST(OrbitTransfer, EnergyToFuelHomotopyEndsOnTheDirectSolution) {

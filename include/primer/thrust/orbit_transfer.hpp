@@ -71,12 +71,20 @@
 // magnitude law l1 = (1 - eps) / c, l2 = eps / (a c): |u| = 0 for sigma <= (1 - eps)/c, linear,
 // and a for sigma >= 1/c whatever eps (the saturation threshold is the fuel threshold), so the
 // thrust set of each member contains the fuel burns and shrinks onto them as eps -> 0. Path: the
-// duration fixed at the impulsive start's estimate T (half the transfer ellipse's period plus the
-// burns, times 0.95, so that H > 0 along the path: a shorter-than-optimal duration leaves no coast
-// on the departure or target circle, whose position would be undetermined with the angle free),
-// eps = 1 by the energy start above, eps from 1 to 1e-4 geometrically by solve::continue_path,
-// then the bang-bang law (eps = 0) at that T, then the duration released (the free problem's
-// shooting from that solution, T its guess).
+// duration fixed at T = 0.95 x the impulsive start's estimate (half the transfer ellipse's period
+// plus half the two burns), short of the free optimum so that H > 0 (d cost / dT = -H) and no
+// coast sits on the departure or the target circle (where, the angle free, its place would be
+// undetermined); the member eps0 by the start above (eps0 = 1: the energy problem, scaled; if the
+// path from it fails, eps0 = 0.5, with the dead zone l1 grown from 0 along the same target
+// continuation: with a small c the energy extremal spends most of the mass, mu large, and the
+// propagation crawls); eps from eps0 to 1e-4 geometrically by solve::continue_path; the bang-bang
+// law (eps = 0) at T from wherever the path stopped; then the duration released: the free
+// problem's shooting from that solution, and if that fails, continuation of the fixed-duration
+// fuel solutions in T towards H = 0 (the sign change bracketed by the last two members, then
+// Illinois regula falsi on H(T)) and the release there.
+// Covered (circle-to-circle sweep of docs/VALIDATION.md): 2-burn transfers with large mass
+// flows (c = 0.3, a = 0.3) and r2 = 6 with a = 0.3; not a = 2 (1 -> 1.5, c = 1: the fixed-duration
+// fuel path stalls at H ~ 3e-5 and the release fails), nor r2 = 6 with c = 0.3, a >= 0.1.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
