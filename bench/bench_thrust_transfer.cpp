@@ -44,7 +44,6 @@ void bm_thrust_energy(benchmark::State& state) {
     benchmark::DoNotOptimize(s.cost);
   }
   state.counters["saturated_arcs"] = static_cast<double>(s.saturated_arcs.size());
-  state.counters["cost"] = s.cost;
   state.counters["iterations"] = s.summary.iterations;
   state.counters["evaluations"] = s.summary.evaluations;
   state.counters["continuation_steps"] = s.summary.continuation_steps;

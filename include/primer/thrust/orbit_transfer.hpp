@@ -82,9 +82,10 @@
 // problem's shooting from that solution, and if that fails, continuation of the fixed-duration
 // fuel solutions in T towards H = 0 (the sign change bracketed by the last two members, then
 // Illinois regula falsi on H(T)) and the release there.
-// Covered (circle-to-circle sweep of docs/VALIDATION.md): 2-burn transfers with large mass
-// flows (c = 0.3, a = 0.3) and r2 = 6 with a = 0.3; not a = 2 (1 -> 1.5, c = 1: the fixed-duration
-// fuel path stalls at H ~ 3e-5 and the release fails), nor r2 = 6 with c = 0.3, a >= 0.1.
+// Covered (circle-to-circle sweep of docs/VALIDATION.md): seven 2-burn cases the other starts miss
+// (c = 0.3 with a = 0.3 or 0.1, r2 <= 3; r2 = 6 with c = 1 or 3), 3 to 30 s each; not a = 2 or 5
+// (1 -> 1.5, c = 1: the fixed-duration fuel path stalls at H ~ 3e-5 and the release fails), nor
+// r2 = 6 with c = 0.3, a >= 0.1 (82 and 341 s to fail: the members spend most of the mass).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
