@@ -450,7 +450,8 @@ path_result energy_start(const orbit_transfer_problem& pb, double a, weights w_e
   const orbit_spec from = departure_orbit(pb), to = pb.target_orbit;
   auto target_at = [&](double lambda) {
     if (lambda >= 1.0) return to;
-    if (from.is_circle() && to.is_circle()) return orbit_spec::circle(from.alpha() + lambda * (to.alpha() - from.alpha()));
+    if (from.is_circle() && to.is_circle())
+      return orbit_spec::circle(from.alpha() + lambda * (to.alpha() - from.alpha()));
     return orbit_spec::apsides(from.alpha() + lambda * (to.alpha() - from.alpha()),
                                from.beta() + lambda * (to.beta() - from.beta()));
   };
@@ -523,8 +524,8 @@ path_result energy_to_fuel(const orbit_transfer_problem& free_pb, double a, doub
   // The bang-bang law from the end of the path, also when the path stopped short of eps_min (its
   // last steps, where the linear piece of the law is narrower than 1e-3 / c, are the hardest).
   const std::string reached = format_number(eps_of(cp.lambda));
-  out.stages.push_back("energy-to-fuel homotopy eps " + format_number(eps0) + " -> " + reached + " at duration " + format_number(T) + ": " +
-                       std::to_string(cp.steps) + " steps");
+  out.stages.push_back("energy-to-fuel homotopy eps " + format_number(eps0) + " -> " + reached + " at duration " +
+                       format_number(T) + ": " + std::to_string(cp.steps) + " steps");
   auto fuel_at = [&](double duration, const Eigen::VectorXd& guess) {
     return solver(transfer_shooting(pT, a, fuel_weights(c), duration, 0.0), guess);
   };
@@ -600,7 +601,8 @@ path_result energy_to_fuel(const orbit_transfer_problem& free_pb, double a, doub
                    " does not restart the free-duration problem, nor at duration " + format_number(T1);
       return out;
     }
-    out.stages.push_back("fixed-duration fuel continued to duration " + format_number(T1) + " (H = 0)");
+    out.stages.push_back("fixed-duration fuel continued to duration " + format_number(T1) + " (H = " +
+                         format_number(best.H) + ")");
   }
   out.stages.push_back("bang-bang, then the duration released: " + std::to_string(rb.iterations + rf.iterations) +
                        " iterations");

@@ -228,7 +228,8 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
     return io::json{{"apocenter", o.alpha()}, {"pericenter", o.beta()}, {"energy", o.q()}, {"angular_momentum", o.k()}};
   };
   r.fields = {{"criterion", criterion},
-              {"objective", energy ? "minimise (1/2) int |u|^2 dt with |u| <= a (u the thrust over the reference weight)"
+              {"objective", energy ? "minimise (1/2) int |u|^2 dt with |u| <= a (u the thrust over the "
+                                     "reference weight)"
                                    : "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
               {"formulation", form},
               {"throttle", throttle},
@@ -257,7 +258,8 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
   r.fields["departure_true_anomaly"] = s.departure_true_anomaly;
   r.fields["burns"] = burns;
   io::json saturated = io::json::array();
-  for (const auto& b : s.saturated_arcs) saturated.push_back({{"start", b.start}, {"end", b.end}, {"delta_v", b.delta_v}});
+  for (const auto& b : s.saturated_arcs)
+    saturated.push_back({{"start", b.start}, {"end", b.end}, {"delta_v", b.delta_v}});
   r.fields["saturated_arcs"] = saturated;
   if (energy) r.fields["propellant"] = 1 - s.final_mass;
   r.fields["switch_times"] = s.switch_times;

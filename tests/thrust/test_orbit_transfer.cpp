@@ -501,7 +501,9 @@ TEST(OrbitTransfer, EnergyCostIsTheIntegralOfTheFlownControl) {
     const double t = s.duration * k / 400, m = energy_control(s, t, a, c).norm();
     bool sat = false;
     for (const auto& b : s.saturated_arcs) sat = sat || (t > b.start + 1e-9 && t < b.end - 1e-9);
-    if (sat) EXPECT_NEAR(m, a, 1e-12) << t;
+    if (sat) {
+      EXPECT_NEAR(m, a, 1e-12) << t;
+    }
     EXPECT_GT(m, 0.0) << t;
   }
   // More delta-v than Hohmann's: the impulsive bound.

@@ -58,9 +58,12 @@
 // the duration fixed (with it free the infimum 0 is approached as the duration grows: many short
 // burns at the apses). The magnitude law is scalar_law(0, a, l1 = 0, l2 = 1): |u| = sat(sigma, 0,
 // a) along the primer (3.4) (the homotopy's member eps = 1 below is the same problem with the cost
-// and the costate scaled by 1 / (a c), saturating at sigma = 1/c, the fuel threshold). Since p_mu >= 0 (p_mu(b) = 0 and p_mu' = -|u| (|p_u| + 2 mu p_mu / c)) and
-// sigma = mu |p_u| + mu^2 p_mu / c >= 0, the engine never cuts off: one thrust arc with saturated
-// sub-arcs. Automatic start: continuation in the target orbit, from the departure orbit (where the
+// and the costate scaled by 1 / (a c), saturating at sigma = 1/c, the fuel threshold). Since
+// p_mu >= 0 (p_mu(b) = 0 and p_mu' = -|u| (|p_u| + 2 mu p_mu / c)) and so sigma = mu |p_u| +
+// mu^2 p_mu / c >= 0, the engine never cuts off: one thrust arc with saturated sub-arcs. The
+// energy is (1/2) int |u|^2 of the thrust at reference mass, not of the acceleration mu u: a
+// lighter rocket accelerates more for the same cost, so with a small c the extremal spends much
+// of the mass (named here as the model's simplification). Automatic start: continuation in the target orbit, from the departure orbit (where the
 // extremal is u = 0 and the shooting equations are nearly linear in the costate) to the target:
 // intermediate targets interpolate the apsides (circles of interpolated radius when both orbits
 // are circles); the first member (5 % of the way) is solved from a small costate guess by Powell's
