@@ -1,6 +1,10 @@
 #include "primer/thrust/max_radius.hpp"
 
+#include <Eigen/Dense>
+#include <unsupported/Eigen/AutoDiff>
+
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -19,6 +23,145 @@ void max_radius_problem::validate() const {
   if (!(tf > 0.0)) throw_input_error("limited_thrust", "tf", "> 0", tf);
   require_finite("limited_thrust", "r0", r0);
   if (!(r0 > 0.0)) throw_input_error("limited_thrust", "r0", "> 0", r0);
+}
+
+// The full-thrust flow by hand (declared in max_radius.hpp). Polar, eqs. (3.7)-(3.8) in engine
+// form: with q = |(p_u_r, p_u_theta)| the primer direction is (s_1, s_2) = (p_u_r, p_u_theta) / q
+// (mu > 0 cancels), p . G u = a mu q and
+//   r' = u_r, theta' = u_theta / r, u_r' = u_theta^2 / r - 1 / r^2 + a mu s_1,
+//   u_theta' = -u_r u_theta / r + a mu s_2, mu' = a mu^2 / c,
+//   p_r' = -(-p_theta u_theta + p_u_r (2 / r - u_theta^2) + p_u_theta u_r u_theta) / r^2,
+//   p_theta' = 0, p_u_r' = -p_r + p_u_theta u_theta / r - w,
+//   p_u_theta' = -(p_theta + 2 p_u_r u_theta - p_u_theta u_r) / r, p_mu' = -a q - 2 a p_mu mu / c
+// (polar_model::adjoint_drift with u = a s, plus dL0/dx = -w e_u_r). (h, u, v), eq. (5.7) and
+// max_radius_huv_model::adjoint_drift, the primer direction (p_u, p_v) / q (mu h > 0 cancels):
+//   h' = -u h, theta' = v, u' = v^2 - u^2 - h^3 + a mu h s_1, v' = -2 u v + a mu h s_2,
+//   mu' = a mu^2 / c, p_h' = p_h u + 3 p_u h^2 - a mu q + w u / h^2, p_theta' = 0,
+//   p_u' = p_h h + 2 p_u u + 2 p_v v - w / h, p_v' = -p_theta - 2 p_u v + 2 p_v u,
+//   p_mu' = -a h q - 2 a p_mu mu / c.
+// The Jacobians are the derivatives of these lines, with ds_1/dp_1 = s_2^2 / q,
+// ds_1/dp_2 = ds_2/dp_1 = -s_1 s_2 / q, ds_2/dp_2 = s_1^2 / q and dq/dp_i = s_i.
+void full_thrust_flow(formulation f, const rocket& engine, double w, const vec10& z, vec10& dz,
+                      Eigen::Matrix<double, 10, 10>* jac) {
+  const double a = engine.a, c = engine.c;
+  constexpr int P = 5;  // offset of the costate in z
+  if (f == formulation::polar) {
+    using namespace polar;
+    const double rr = z(r), ur = z(u_r), ut = z(u_theta), m = z(mu);
+    const double pr = z(P + r), pth = z(P + theta), pu = z(P + u_r), pv = z(P + u_theta),
+                 pm = z(P + mu);
+    const double q = std::sqrt(pu * pu + pv * pv), s1 = pu / q, s2 = pv / q;
+    const double ir = 1.0 / rr, ir2 = ir * ir;
+    const double B = -pth * ut + pu * (2.0 * ir - ut * ut) + pv * ur * ut;
+    const double C = pth + 2.0 * pu * ut - pv * ur;
+    dz(r) = ur;
+    dz(theta) = ut * ir;
+    dz(u_r) = ut * ut * ir - ir2 + a * m * s1;
+    dz(u_theta) = -ur * ut * ir + a * m * s2;
+    dz(mu) = a * m * m / c;
+    dz(P + r) = -ir2 * B;
+    dz(P + theta) = 0.0;
+    dz(P + u_r) = -pr + pv * ut * ir - w;
+    dz(P + u_theta) = -ir * C;
+    dz(P + mu) = -a * q - 2.0 * a * pm * m / c;
+    if (!jac) return;
+    auto& J = *jac;
+    J.setZero();
+    const double d11 = s2 * s2 / q, d12 = -s1 * s2 / q, d22 = s1 * s1 / q;
+    J(r, u_r) = 1.0;
+    J(theta, r) = -ut * ir2;
+    J(theta, u_theta) = ir;
+    J(u_r, r) = -ut * ut * ir2 + 2.0 * ir2 * ir;
+    J(u_r, u_theta) = 2.0 * ut * ir;
+    J(u_r, mu) = a * s1;
+    J(u_r, P + u_r) = a * m * d11;
+    J(u_r, P + u_theta) = a * m * d12;
+    J(u_theta, r) = ur * ut * ir2;
+    J(u_theta, u_r) = -ut * ir;
+    J(u_theta, u_theta) = -ur * ir;
+    J(u_theta, mu) = a * s2;
+    J(u_theta, P + u_r) = a * m * d12;
+    J(u_theta, P + u_theta) = a * m * d22;
+    J(mu, mu) = 2.0 * a * m / c;
+    J(P + r, r) = 2.0 * ir2 * ir * B + 2.0 * pu * ir2 * ir2;
+    J(P + r, u_r) = -ir2 * pv * ut;
+    J(P + r, u_theta) = -ir2 * (-pth - 2.0 * pu * ut + pv * ur);
+    J(P + r, P + theta) = ir2 * ut;
+    J(P + r, P + u_r) = -ir2 * (2.0 * ir - ut * ut);
+    J(P + r, P + u_theta) = -ir2 * ur * ut;
+    J(P + u_r, r) = -pv * ut * ir2;
+    J(P + u_r, u_theta) = pv * ir;
+    J(P + u_r, P + r) = -1.0;
+    J(P + u_r, P + u_theta) = ut * ir;
+    J(P + u_theta, r) = ir2 * C;
+    J(P + u_theta, u_r) = ir * pv;
+    J(P + u_theta, u_theta) = -2.0 * pu * ir;
+    J(P + u_theta, P + theta) = -ir;
+    J(P + u_theta, P + u_r) = -2.0 * ut * ir;
+    J(P + u_theta, P + u_theta) = ur * ir;
+    J(P + mu, mu) = -2.0 * a * pm / c;
+    J(P + mu, P + u_r) = -a * s1;
+    J(P + mu, P + u_theta) = -a * s2;
+    J(P + mu, P + mu) = -2.0 * a * m / c;
+    return;
+  }
+  using namespace huv;
+  const double hh = z(h), uu = z(u), vv = z(v), m = z(mu);
+  const double ph = z(P + h), pth = z(P + theta), pu = z(P + u), pv = z(P + v), pm = z(P + mu);
+  const double q = std::sqrt(pu * pu + pv * pv), s1 = pu / q, s2 = pv / q;
+  const double ih = 1.0 / hh, ih2 = ih * ih;
+  dz(h) = -uu * hh;
+  dz(theta) = vv;
+  dz(u) = vv * vv - uu * uu - hh * hh * hh + a * m * hh * s1;
+  dz(v) = -2.0 * uu * vv + a * m * hh * s2;
+  dz(mu) = a * m * m / c;
+  dz(P + h) = ph * uu + 3.0 * pu * hh * hh - a * m * q + w * uu * ih2;
+  dz(P + theta) = 0.0;
+  dz(P + u) = ph * hh + 2.0 * pu * uu + 2.0 * pv * vv - w * ih;
+  dz(P + v) = -pth - 2.0 * pu * vv + 2.0 * pv * uu;
+  dz(P + mu) = -a * hh * q - 2.0 * a * pm * m / c;
+  if (!jac) return;
+  auto& J = *jac;
+  J.setZero();
+  const double d11 = s2 * s2 / q, d12 = -s1 * s2 / q, d22 = s1 * s1 / q;
+  J(h, h) = -uu;
+  J(h, u) = -hh;
+  J(theta, v) = 1.0;
+  J(u, h) = -3.0 * hh * hh + a * m * s1;
+  J(u, u) = -2.0 * uu;
+  J(u, v) = 2.0 * vv;
+  J(u, mu) = a * hh * s1;
+  J(u, P + u) = a * m * hh * d11;
+  J(u, P + v) = a * m * hh * d12;
+  J(v, h) = a * m * s2;
+  J(v, u) = -2.0 * vv;
+  J(v, v) = -2.0 * uu;
+  J(v, mu) = a * hh * s2;
+  J(v, P + u) = a * m * hh * d12;
+  J(v, P + v) = a * m * hh * d22;
+  J(mu, mu) = 2.0 * a * m / c;
+  J(P + h, h) = 6.0 * pu * hh - 2.0 * w * uu * ih2 * ih;
+  J(P + h, u) = ph + w * ih2;
+  J(P + h, mu) = -a * q;
+  J(P + h, P + h) = uu;
+  J(P + h, P + u) = 3.0 * hh * hh - a * m * s1;
+  J(P + h, P + v) = -a * m * s2;
+  J(P + u, h) = ph + w * ih2;
+  J(P + u, u) = 2.0 * pu;
+  J(P + u, v) = 2.0 * pv;
+  J(P + u, P + h) = hh;
+  J(P + u, P + u) = 2.0 * uu;
+  J(P + u, P + v) = 2.0 * vv;
+  J(P + v, u) = 2.0 * pv;
+  J(P + v, v) = -2.0 * pu;
+  J(P + v, P + theta) = -1.0;
+  J(P + v, P + u) = -2.0 * vv;
+  J(P + v, P + v) = 2.0 * uu;
+  J(P + mu, h) = -a * q;
+  J(P + mu, mu) = -2.0 * a * pm / c;
+  J(P + mu, P + u) = -a * hh * s1;
+  J(P + mu, P + v) = -a * hh * s2;
+  J(P + mu, P + mu) = -2.0 * a * m / c;
 }
 
 // Automatic start by a cost homotopy on the throttle law, l2 = eps: the magnitude is
@@ -46,6 +189,221 @@ struct huv_case {
     return {1.0 / r0, 0.0, 0.0, std::pow(r0, -1.5), 1.0};
   }  // (4.1)
 };
+
+using mat10 = Eigen::Matrix<double, 10, 10>;
+using vec7 = Eigen::Matrix<double, 7, 1>;
+using mat7 = Eigen::Matrix<double, 7, 7>;
+
+// psi, psi_x and the Hessian in x of nu . psi at the final state, by nested forward AD of the
+// terminal function (as solve::shooting does).
+struct terminal_parts {
+  Eigen::Vector2d psi;
+  Eigen::Matrix<double, 2, 5> psi_x;
+  Eigen::Matrix<double, 5, 5> w_xx;
+};
+template <class Terminal>
+terminal_parts terminal_at(const vec5& x, const Eigen::Vector2d& nu) {
+  using a1 = Eigen::AutoDiffScalar<vec5>;
+  using a2 = Eigen::AutoDiffScalar<Eigen::Matrix<a1, 5, 1>>;
+  Eigen::Matrix<a2, 5, 1> x2;
+  for (int k = 0; k < 5; ++k) {
+    x2(k).value() = a1(x(k), 5, k);
+    for (int j = 0; j < 5; ++j) x2(k).derivatives()(j) = a1(j == k ? 1.0 : 0.0);
+  }
+  a2 t2;
+  t2.value() = a1(0.0);
+  t2.derivatives().setZero();
+  const Eigen::Matrix<a2, 2, 1> psi2 = Terminal{}(t2, x2, Eigen::Matrix<a2, 0, 1>());
+  terminal_parts d;
+  d.w_xx.setZero();
+  for (int k = 0; k < 2; ++k) {
+    d.psi(k) = psi2(k).value().value();
+    for (int j = 0; j < 5; ++j) {
+      d.psi_x(k, j) = psi2(k).derivatives()(j).value();
+      d.w_xx.row(j) += nu(k) * psi2(k).derivatives()(j).derivatives().transpose();
+    }
+  }
+  return d;
+}
+
+// The shooting residual F = [psi; p(t_f) - psi_x^T nu] at the final z (unknowns y = [p(0); nu]),
+// and, from the columns dz(t_f)/dp(0), its Jacobian.
+template <class Terminal>
+vec7 shooting_residual(const vec10& zf, const vec7& y, const Eigen::Matrix<double, 10, 5>* Zp,
+                       mat7* J) {
+  const Eigen::Vector2d nu = y.tail<2>();
+  const terminal_parts d = terminal_at<Terminal>(zf.head<5>(), nu);
+  vec7 F;
+  F.head<2>() = d.psi;
+  F.tail<5>() = zf.tail<5>() - d.psi_x.transpose() * nu;
+  if (J) {
+    const Eigen::Matrix<double, 5, 5> Xp = Zp->topRows<5>(), Pp = Zp->bottomRows<5>();
+    J->setZero();
+    J->topLeftCorner<2, 5>() = d.psi_x * Xp;
+    J->bottomLeftCorner<5, 5>() = Pp - d.w_xx * Xp;
+    J->bottomRightCorner<5, 2>() = -d.psi_x.transpose();
+  }
+  return F;
+}
+
+// The fast path: on data where the thrust stays on throughout (Bryson and Ho's), the bang-bang law
+// is the full-thrust law, whose flow and Jacobian full_thrust_flow() writes out. Damped Newton at
+// rtol 1e-8 on that flow (with the five columns dz/dp(0) of the transition matrix, not all ten),
+// from the costate guess; then chord iterations at 1e-14 whose last propagation is the solution's
+// evidence. Any propagation that meets Hbar_1 = 0 (a switch: the full-thrust law is not the
+// maximiser there), or a Newton stage that does not converge, hands over to the general path.
+struct fast_result {
+  bool ok = false;
+  vec7 y;
+  double residual = 0.0;
+  ode::dense_trajectory<10> trajectory;
+  vec10 zf;
+  int iterations = 0, evaluations = 0;
+  std::string stage;
+};
+
+template <class Case>
+fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const vec5& p0,
+                      double weight) {
+  using terminal = typename Case::terminal;
+  constexpr formulation kind = Case::kind;
+  const rocket eng = problem.engine;
+  const double tf = problem.tf;
+  fast_result res;
+  auto h1 = [c = eng.c](const vec10& z) {
+    const vec5 x = z.head<5>(), p = z.tail<5>();
+    return kind == formulation::polar ? polar_h1_max(x, p, c) : huv_h1_max(x, p, c);
+  };
+  constexpr int M = 60;  // z and the five columns dz/dp(0)
+  auto rhs_stm = [&](double, const ode::vec<M>& yv, ode::vec<M>& dy) {
+    const vec10 z = yv.head<10>();
+    vec10 dz;
+    mat10 J;
+    full_thrust_flow(kind, eng, weight, z, dz, &J);
+    dy.head<10>() = dz;
+    Eigen::Map<const Eigen::Matrix<double, 10, 5>> Z(yv.data() + 10);
+    Eigen::Map<Eigen::Matrix<double, 10, 5>> dZ(dy.data() + 10);
+    dZ.noalias() = J.lazyProduct(Z);  // coefficient-based: a GEMM call costs more at this size
+  };
+  auto rhs = [eng, weight](double, const vec10& z, vec10& dz) {
+    full_thrust_flow(kind, eng, weight, z, dz, nullptr);
+  };
+  // F, and J when asked (then with the transition-matrix columns), at y by one propagation at
+  // rtol tol; false when it fails.
+  auto eval = [&](const vec7& y, double tol, vec7& F, mat7* J) {
+    ode::options o;
+    o.rtol = o.atol = tol;
+    ++res.evaluations;
+    if (!J) {
+      vec10 z0;
+      z0 << x0, y.head<5>();
+      const auto out = ode::integrate<10>(rhs, 0.0, z0, tf, o);
+      if (out.status != ode::status::completed) return false;
+      F = shooting_residual<terminal>(out.x, y, nullptr, nullptr);
+      return F.allFinite();
+    }
+    ode::vec<M> y0 = ode::vec<M>::Zero();
+    y0.head<5>() = x0;
+    y0.segment<5>(5) = y.head<5>();
+    for (int k = 0; k < 5; ++k) y0(10 + 10 * k + 5 + k) = 1.0;
+    const auto out = ode::integrate<M>(rhs_stm, 0.0, y0, tf, o);
+    if (out.status != ode::status::completed) return false;
+    const Eigen::Matrix<double, 10, 5> Zp =
+        Eigen::Map<const Eigen::Matrix<double, 10, 5>>(out.x.data() + 10);
+    F = shooting_residual<terminal>(out.x.template head<10>(), y, &Zp, J);
+    return F.allFinite() && J->allFinite();
+  };
+  // The propagation tolerance follows |F|: coarse (fewer steps) while far from the root, 1e-8 for
+  // the last iterations; the discretisation error stays well below the decrease asked of a step.
+  static constexpr double finest = 1e-8;
+  auto tol_for = [](double norm) { return std::clamp(1e-4 * norm, finest, 1e-5); };
+  vec7 y;
+  y.head<5>() = p0;
+  y.tail<2>().setZero();
+  vec7 F;
+  mat7 J;
+  // nu from p(t_f) by least squares (as solve::shooting::complete_guess): with nu = 0, F's last
+  // five rows are p(t_f).
+  double norm = 0.0, tol = 1e-5;
+  {
+    vec10 z0;
+    z0 << x0, y.head<5>();
+    ode::options o;
+    o.rtol = o.atol = tol;
+    const auto out = ode::integrate<10>(rhs, 0.0, z0, tf, o);
+    if (out.status != ode::status::completed) return res;
+    const terminal_parts d = terminal_at<terminal>(out.x.template head<5>(), Eigen::Vector2d::Zero());
+    y.tail<2>() = d.psi_x.transpose().colPivHouseholderQr().solve(out.x.template tail<5>());
+  }
+  if (!eval(y, tol, F, nullptr)) return res;
+  tol = tol_for(F.norm());
+  if (!eval(y, tol, F, &J)) return res;
+  norm = F.norm();
+  // Damped Newton: the full step if it lowers |F|, else halved (at most 12 times).
+  bool converged = false;
+  for (int it = 0; it < 30; ++it) {
+    if (norm <= 1e-7 && tol == finest) {
+      converged = true;
+      break;
+    }
+    ++res.iterations;
+    const vec7 step = Eigen::PartialPivLU<mat7>(J).solve(F);
+    if (norm <= 1e-3) {
+      // Near the root the full step, checked by the propagation that gives the next Jacobian (the
+      // state-only trial at the same rtol would differ from it by its own discretisation error).
+      y -= step;
+      tol = tol_for(1e-3 * norm);
+      if (!eval(y, tol, F, &J) || !(F.norm() < norm)) return res;
+      norm = F.norm();
+      continue;
+    }
+    double lambda = 1.0;
+    bool moved = false;
+    vec7 yt, Ft;
+    for (int k = 0; k < 12 && !moved; ++k, lambda *= 0.5) {
+      yt = y - lambda * step;
+      moved = eval(yt, tol, Ft, nullptr) && Ft.norm() < (1.0 - 1e-4 * lambda) * norm;
+    }
+    if (!moved) return res;
+    y = yt;
+    tol = tol_for(Ft.norm());
+    if (!eval(y, tol, F, &J)) return res;
+    norm = F.norm();
+  }
+  if (!converged) return res;
+  res.stage = "full-thrust Newton at rtol 1e-8: " + std::to_string(res.iterations) + " iterations";
+  // Chord iterations at rtol 1e-14, steps at most t_f / 32 (as the general path's evidence).
+  const Eigen::PartialPivLU<mat7> lu(J);
+  const std::array<ode::event<10>, 1> events{
+      ode::event<10>{[h1](double, const vec10& z) { return h1(z); }, ode::direction::falling}};
+  ode::options tight;
+  tight.rtol = tight.atol = 1e-14;
+  tight.max_step = tf / 32;
+  double prev = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    vec10 z0;
+    z0 << x0, y.head<5>();
+    ode::dense_trajectory<10> tr;
+    const auto out = ode::integrate<10>(rhs, 0.0, z0, tf, tight, events, &tr);
+    ++res.evaluations;
+    if (out.status != ode::status::completed) return res;
+    F = shooting_residual<terminal>(out.x, y, nullptr, nullptr);
+    const double fn = F.norm();
+    if (!std::isfinite(fn)) return res;
+    if (fn <= 1e-11) {
+      res.ok = true;
+      res.y = y;
+      res.residual = fn;
+      res.trajectory = std::move(tr);
+      res.zf = out.x;
+      return res;
+    }
+    if (!(fn < 0.5 * prev)) return res;
+    prev = fn;
+    y -= lu.solve(F);
+  }
+  return res;
+}
 
 template <class Case>
 max_radius_solution solve_in(const max_radius_problem& problem, const max_radius_options& options) {
@@ -110,6 +468,48 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
     const auto back = ode::integrate<2 * n>(rhs, problem.tf, zf, 0.0, o);
     p0 = back.x.template tail<n>();
   }
+  Eigen::VectorXd y, F;
+  const fast_result fast = options.fast_path ? fast_path<Case>(problem, bc.x0, p0, model.weight)
+                                             : fast_result{};
+  sum.iterations += fast.iterations;
+  sum.evaluations += fast.evaluations;
+  const system full(model, {pmp::scalar_law(0.0, problem.engine.a, 0.0, 0.0, "thrust")}, 0.0);
+  Eigen::Matrix<double, 2 * n, 1> z0;
+  z0 << bc.x0, fast.y.template head<n>();
+  const int full_mode = fast.ok ? full.mode_at(0.0, z0) : 0;
+  double full_magnitude = 0.0;
+  if (fast.ok) full.control(full_mode, 0.0, z0, &full_magnitude);
+  if (fast.ok && full_magnitude == problem.engine.a) {
+    // The evidence from the last chord propagation: H and the maximum condition by the engine's
+    // own functions at every step point (as solve::shooting::evaluate, whose explicit dH/dt
+    // integral is zero for this autonomous problem); the cost int -dr/dt = r0 - r(t_f) exactly.
+    out.stages.push_back(fast.stage);
+    out.stages.push_back("refinement at rtol 1e-14 by chord iterations");
+    y = fast.y;
+    F.resize(0);
+    solve::extremal<2 * n>& e = out.extremal;
+    e.t0 = 0.0;
+    e.tf = problem.tf;
+    e.hamiltonian = full.hamiltonian(full_mode, 0.0, z0);
+    auto check = [&](double t, const Eigen::Matrix<double, 2 * n, 1>& z) {
+      e.hamiltonian_drift =
+          std::max(e.hamiltonian_drift, std::abs(full.hamiltonian(full_mode, t, z) - e.hamiltonian));
+      e.max_condition_violation =
+          std::max(e.max_condition_violation, full.max_condition_violation(full_mode, t, z));
+    };
+    for (const auto& st : fast.trajectory.steps()) check(st.t, st.x);
+    check(problem.tf, fast.zf);
+    e.flow.status = ode::status::completed;
+    e.flow.t = problem.tf;
+    e.flow.x = fast.zf;
+    e.flow.xdot = full.rhs(full_mode, problem.tf, fast.zf);
+    e.flow.final_mode = full_mode;
+    e.flow.accepted_steps = static_cast<std::int64_t>(fast.trajectory.steps().size());
+    e.flow.segments.push_back({full_mode, fast.trajectory});
+    const double rf_end = Case::kind == formulation::polar ? fast.zf(polar::r) : 1.0 / fast.zf(huv::h);
+    e.cost = problem.r0 - rf_end;
+    sum.residual_norm = fast.residual;
+  } else {
   // The smaller the thrust, the more nearly linear the start; eps = 10 is enough for most cases,
   // longer transfers (t_f = 8 with a = 0.14, tested) need eps = 100 or 1000.
   double eps0 = 0.0;
@@ -174,8 +574,8 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   // takes |F| from 9e-7 to 2e-12); Powell's hybrid method at 1e-14, from the best iterate, if they
   // stall.
   const shooter exact = make(0.0, tight);
-  Eigen::VectorXd y = rf.y;
-  Eigen::VectorXd F, F_loose;
+  y = rf.y;
+  Eigen::VectorXd F_loose;
   Eigen::MatrixXd J;
   bool refined = false;
   if (fin.residual(y, F_loose, &J)) {
@@ -211,6 +611,7 @@ max_radius_solution solve_in(const max_radius_problem& problem, const max_radius
   }
   out.extremal = exact.evaluate(y);
   sum.residual_norm = F.norm();
+  }
   sum.hamiltonian_drift = out.extremal.hamiltonian_drift;
   sum.max_condition_violation = out.extremal.max_condition_violation;
   sum.switching_residual = out.extremal.switching_residual;

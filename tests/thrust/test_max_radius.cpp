@@ -42,7 +42,7 @@ TEST(MaxRadius, BrysonHoPublishedFinalRadius) {
 // The homotopy path (taken when the direct bang-bang shot fails) reaches the same extremal.
 TEST(MaxRadius, HomotopyPathGivesTheSameExtremal) {
   const auto& direct = bryson_ho();
-  const auto s = solve_max_radius({}, {.direct_start = false});
+  const auto s = solve_max_radius({}, {.direct_start = false, .fast_path = false});
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
   EXPECT_GT(s.summary.continuation_steps, 0);
   EXPECT_LE(s.summary.residual_norm, 1e-10);

@@ -67,16 +67,58 @@ struct max_radius_options {
   // Shoot the bang-bang throttle straight from the small-thrust solution; false (or when that
   // fails) goes through the homotopy in eps first.
   bool direct_start = true;
+  // Try the full-thrust fast path first (max_radius.cpp: hand-written flow and Jacobian, Newton at
+  // rtol 1e-8, chord iterations at 1e-14); false goes straight to the general path.
+  bool fast_path = true;
 };
 
-// The (h, u, v) model with the running cost -u / h = dr/dt (r = 1 / h).
+// The (h, u, v) model with the running cost -u / h = dr/dt (r = 1 / h). The costate equations by
+// hand, as for the polar model (the engine's Jacobian of the extremal flow is then first-order AD
+// instead of nested AD), from p . f with f of eq. (5.7) and u, |u| held fixed:
+//   d/dh = -lambda_h u + lambda_u (mu u_1 - 3 h^2) + lambda_v mu u_2,   d/dtheta = 0,
+//   d/du = -lambda_h h - 2 lambda_u u - 2 lambda_v v,   d/dv = lambda_theta + 2 lambda_u v - 2 lambda_v u,
+//   d/dmu = h (lambda_u u_1 + lambda_v u_2) + 2 lambda_mu mu |u| / c;
+// dL0/dx = w (u / h^2, 0, -1 / h, 0, 0). Tested against the engine's AD (test_max_radius_fast.cpp).
 struct max_radius_huv_model : huv_model {
   double weight = 1.0;
   template <class S>
   S state_cost(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
     return -weight * x(huv::u) / x(huv::h);
   }
+  template <class S>
+  Eigen::Matrix<S, 5, 1> state_cost_gradient(const S&, const Eigen::Matrix<S, 5, 1>& x) const {
+    const S ih = 1.0 / x(huv::h);
+    Eigen::Matrix<S, 5, 1> g = Eigen::Matrix<S, 5, 1>::Zero();
+    g(huv::h) = weight * x(huv::u) * ih * ih;
+    g(huv::u) = -weight * ih;
+    return g;
+  }
+  template <class S>
+  Eigen::Matrix<S, 5, 1> adjoint_drift(const S&, const Eigen::Matrix<S, 5, 1>& x,
+                                       const Eigen::Matrix<S, 5, 1>& p,
+                                       const Eigen::Matrix<S, 2, 1>& u, const S& magnitude) const {
+    const S& h = x(huv::h);
+    const S& uu = x(huv::u);
+    const S& v = x(huv::v);
+    const S& mu = x(huv::mu);
+    Eigen::Matrix<S, 5, 1> d;
+    d(huv::h) = -p(huv::h) * uu + p(huv::u) * (mu * u(0) - 3.0 * h * h) + p(huv::v) * mu * u(1);
+    d(huv::theta) = S(0.0);
+    d(huv::u) = -p(huv::h) * h - 2.0 * p(huv::u) * uu - 2.0 * p(huv::v) * v;
+    d(huv::v) = p(huv::theta) + 2.0 * p(huv::u) * v - 2.0 * p(huv::v) * uu;
+    d(huv::mu) = h * (p(huv::u) * u(0) + p(huv::v) * u(1)) + 2.0 * p(huv::mu) * mu * magnitude / c;
+    return d;
+  }
 };
+
+// The extremal flow z' = [dH/dp; -dH/dx] (z = [x; p], engine costate) of the maximum-radius
+// problem on a full-thrust arc (u = a s / |s|, |u| = a, s the primer vector), written out with its
+// Jacobian dz'/dz (when jac is not null) for the fast path of solve_max_radius: the same flow as the
+// engine's extremal_system in its full-thrust mode, tested against it and against its AD
+// (tests/thrust/test_max_radius_fast.cpp). weight is the model's cost weight.
+using vec10 = Eigen::Matrix<double, 10, 1>;
+void full_thrust_flow(formulation f, const rocket& engine, double weight, const vec10& z, vec10& dz,
+                      Eigen::Matrix<double, 10, 10>* jac);
 
 // psi = (u_r, u_theta - r^{-1/2}) at t_f: arrival on a circular orbit of free radius.
 struct circular_arrival {
