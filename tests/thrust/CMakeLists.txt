@@ -1,3 +1,3 @@
-foreach(t polar huv max_radius coast orbit_transfer psi_state orbital_linear steering singular relight)
+foreach(t polar huv max_radius max_radius_fast coast orbit_transfer psi_state orbital_linear steering singular relight)
   primer_add_test(thrust_${t} test_${t}.cpp)
 endforeach()
