@@ -41,11 +41,17 @@ void max_radius_problem::validate() const {
 //   p_mu' = -a h q - 2 a p_mu mu / c.
 // The Jacobians are the derivatives of these lines, with ds_1/dp_1 = s_2^2 / q,
 // ds_1/dp_2 = ds_2/dp_1 = -s_1 s_2 / q, ds_2/dp_2 = s_1^2 / q and dq/dp_i = s_i.
-void full_thrust_flow(formulation f, const rocket& engine, double w, const vec10& z, vec10& dz,
-                      Eigen::Matrix<double, 10, 10>* jac) {
+namespace {
+
+// z' and, when Z is given, dZ = (dz'/dz) Z, row by row over the Jacobian's nonzero entries (the
+// Jacobian itself is this with Z = I).
+template <formulation F, int C>
+inline void flow(const rocket& engine, double w, const vec10& z, vec10& dz,
+                 const Eigen::Matrix<double, 10, C>* Z, Eigen::Matrix<double, 10, C>* dZ) {
   const double a = engine.a, c = engine.c;
   constexpr int P = 5;  // offset of the costate in z
-  if (f == formulation::polar) {
+  auto R = [Z](int i) { return Z->row(i); };
+  if constexpr (F == formulation::polar) {
     using namespace polar;
     const double rr = z(r), ur = z(u_r), ut = z(u_theta), m = z(mu);
     const double pr = z(P + r), pth = z(P + theta), pu = z(P + u_r), pv = z(P + u_theta),
@@ -53,7 +59,7 @@ void full_thrust_flow(formulation f, const rocket& engine, double w, const vec10
     const double q = std::sqrt(pu * pu + pv * pv), s1 = pu / q, s2 = pv / q;
     const double ir = 1.0 / rr, ir2 = ir * ir;
     const double B = -pth * ut + pu * (2.0 * ir - ut * ut) + pv * ur * ut;
-    const double C = pth + 2.0 * pu * ut - pv * ur;
+    const double Cc = pth + 2.0 * pu * ut - pv * ur;
     dz(r) = ur;
     dz(theta) = ut * ir;
     dz(u_r) = ut * ut * ir - ir2 + a * m * s1;
@@ -62,106 +68,76 @@ void full_thrust_flow(formulation f, const rocket& engine, double w, const vec10
     dz(P + r) = -ir2 * B;
     dz(P + theta) = 0.0;
     dz(P + u_r) = -pr + pv * ut * ir - w;
-    dz(P + u_theta) = -ir * C;
+    dz(P + u_theta) = -ir * Cc;
     dz(P + mu) = -a * q - 2.0 * a * pm * m / c;
-    if (!jac) return;
-    auto& J = *jac;
-    J.setZero();
+    if (!Z) return;
     const double d11 = s2 * s2 / q, d12 = -s1 * s2 / q, d22 = s1 * s1 / q;
-    J(r, u_r) = 1.0;
-    J(theta, r) = -ut * ir2;
-    J(theta, u_theta) = ir;
-    J(u_r, r) = -ut * ut * ir2 + 2.0 * ir2 * ir;
-    J(u_r, u_theta) = 2.0 * ut * ir;
-    J(u_r, mu) = a * s1;
-    J(u_r, P + u_r) = a * m * d11;
-    J(u_r, P + u_theta) = a * m * d12;
-    J(u_theta, r) = ur * ut * ir2;
-    J(u_theta, u_r) = -ut * ir;
-    J(u_theta, u_theta) = -ur * ir;
-    J(u_theta, mu) = a * s2;
-    J(u_theta, P + u_r) = a * m * d12;
-    J(u_theta, P + u_theta) = a * m * d22;
-    J(mu, mu) = 2.0 * a * m / c;
-    J(P + r, r) = 2.0 * ir2 * ir * B + 2.0 * pu * ir2 * ir2;
-    J(P + r, u_r) = -ir2 * pv * ut;
-    J(P + r, u_theta) = -ir2 * (-pth - 2.0 * pu * ut + pv * ur);
-    J(P + r, P + theta) = ir2 * ut;
-    J(P + r, P + u_r) = -ir2 * (2.0 * ir - ut * ut);
-    J(P + r, P + u_theta) = -ir2 * ur * ut;
-    J(P + u_r, r) = -pv * ut * ir2;
-    J(P + u_r, u_theta) = pv * ir;
-    J(P + u_r, P + r) = -1.0;
-    J(P + u_r, P + u_theta) = ut * ir;
-    J(P + u_theta, r) = ir2 * C;
-    J(P + u_theta, u_r) = ir * pv;
-    J(P + u_theta, u_theta) = -2.0 * pu * ir;
-    J(P + u_theta, P + theta) = -ir;
-    J(P + u_theta, P + u_r) = -2.0 * ut * ir;
-    J(P + u_theta, P + u_theta) = ur * ir;
-    J(P + mu, mu) = -2.0 * a * pm / c;
-    J(P + mu, P + u_r) = -a * s1;
-    J(P + mu, P + u_theta) = -a * s2;
-    J(P + mu, P + mu) = -2.0 * a * m / c;
-    return;
+    auto& D = *dZ;
+    D.row(r) = R(u_r);
+    D.row(theta) = -ut * ir2 * R(r) + ir * R(u_theta);
+    D.row(u_r) = (2.0 * ir2 * ir - ut * ut * ir2) * R(r) + 2.0 * ut * ir * R(u_theta) +
+                 a * s1 * R(mu) + a * m * d11 * R(P + u_r) + a * m * d12 * R(P + u_theta);
+    D.row(u_theta) = ur * ut * ir2 * R(r) - ut * ir * R(u_r) - ur * ir * R(u_theta) +
+                     a * s2 * R(mu) + a * m * d12 * R(P + u_r) + a * m * d22 * R(P + u_theta);
+    D.row(mu) = 2.0 * a * m / c * R(mu);
+    D.row(P + r) = (2.0 * ir2 * ir * B + 2.0 * pu * ir2 * ir2) * R(r) - ir2 * pv * ut * R(u_r) +
+                   ir2 * (pth + 2.0 * pu * ut - pv * ur) * R(u_theta) + ir2 * ut * R(P + theta) -
+                   ir2 * (2.0 * ir - ut * ut) * R(P + u_r) - ir2 * ur * ut * R(P + u_theta);
+    D.row(P + theta).setZero();
+    D.row(P + u_r) = -pv * ut * ir2 * R(r) + pv * ir * R(u_theta) - R(P + r) + ut * ir * R(P + u_theta);
+    D.row(P + u_theta) = ir2 * Cc * R(r) + ir * pv * R(u_r) - 2.0 * pu * ir * R(u_theta) -
+                         ir * R(P + theta) - 2.0 * ut * ir * R(P + u_r) + ur * ir * R(P + u_theta);
+    D.row(P + mu) = -2.0 * a * pm / c * R(mu) - a * s1 * R(P + u_r) - a * s2 * R(P + u_theta) -
+                    2.0 * a * m / c * R(P + mu);
+  } else {
+    using namespace huv;
+    const double hh = z(h), uu = z(u), vv = z(v), m = z(mu);
+    const double ph = z(P + h), pth = z(P + theta), pu = z(P + u), pv = z(P + v), pm = z(P + mu);
+    const double q = std::sqrt(pu * pu + pv * pv), s1 = pu / q, s2 = pv / q;
+    const double ih = 1.0 / hh, ih2 = ih * ih;
+    dz(h) = -uu * hh;
+    dz(theta) = vv;
+    dz(u) = vv * vv - uu * uu - hh * hh * hh + a * m * hh * s1;
+    dz(v) = -2.0 * uu * vv + a * m * hh * s2;
+    dz(mu) = a * m * m / c;
+    dz(P + h) = ph * uu + 3.0 * pu * hh * hh - a * m * q + w * uu * ih2;
+    dz(P + theta) = 0.0;
+    dz(P + u) = ph * hh + 2.0 * pu * uu + 2.0 * pv * vv - w * ih;
+    dz(P + v) = -pth - 2.0 * pu * vv + 2.0 * pv * uu;
+    dz(P + mu) = -a * hh * q - 2.0 * a * pm * m / c;
+    if (!Z) return;
+    const double d11 = s2 * s2 / q, d12 = -s1 * s2 / q, d22 = s1 * s1 / q;
+    auto& D = *dZ;
+    D.row(h) = -uu * R(h) - hh * R(u);
+    D.row(theta) = R(v);
+    D.row(u) = (a * m * s1 - 3.0 * hh * hh) * R(h) - 2.0 * uu * R(u) + 2.0 * vv * R(v) +
+               a * hh * s1 * R(mu) + a * m * hh * d11 * R(P + u) + a * m * hh * d12 * R(P + v);
+    D.row(v) = a * m * s2 * R(h) - 2.0 * vv * R(u) - 2.0 * uu * R(v) + a * hh * s2 * R(mu) +
+               a * m * hh * d12 * R(P + u) + a * m * hh * d22 * R(P + v);
+    D.row(mu) = 2.0 * a * m / c * R(mu);
+    D.row(P + h) = (6.0 * pu * hh - 2.0 * w * uu * ih2 * ih) * R(h) + (ph + w * ih2) * R(u) -
+                   a * q * R(mu) + uu * R(P + h) + (3.0 * hh * hh - a * m * s1) * R(P + u) -
+                   a * m * s2 * R(P + v);
+    D.row(P + theta).setZero();
+    D.row(P + u) = (ph + w * ih2) * R(h) + 2.0 * pu * R(u) + 2.0 * pv * R(v) + hh * R(P + h) +
+                   2.0 * uu * R(P + u) + 2.0 * vv * R(P + v);
+    D.row(P + v) = 2.0 * pv * R(u) - 2.0 * pu * R(v) - R(P + theta) - 2.0 * vv * R(P + u) +
+                   2.0 * uu * R(P + v);
+    D.row(P + mu) = -a * q * R(h) - 2.0 * a * pm / c * R(mu) - a * hh * s1 * R(P + u) -
+                    a * hh * s2 * R(P + v) - 2.0 * a * m / c * R(P + mu);
   }
-  using namespace huv;
-  const double hh = z(h), uu = z(u), vv = z(v), m = z(mu);
-  const double ph = z(P + h), pth = z(P + theta), pu = z(P + u), pv = z(P + v), pm = z(P + mu);
-  const double q = std::sqrt(pu * pu + pv * pv), s1 = pu / q, s2 = pv / q;
-  const double ih = 1.0 / hh, ih2 = ih * ih;
-  dz(h) = -uu * hh;
-  dz(theta) = vv;
-  dz(u) = vv * vv - uu * uu - hh * hh * hh + a * m * hh * s1;
-  dz(v) = -2.0 * uu * vv + a * m * hh * s2;
-  dz(mu) = a * m * m / c;
-  dz(P + h) = ph * uu + 3.0 * pu * hh * hh - a * m * q + w * uu * ih2;
-  dz(P + theta) = 0.0;
-  dz(P + u) = ph * hh + 2.0 * pu * uu + 2.0 * pv * vv - w * ih;
-  dz(P + v) = -pth - 2.0 * pu * vv + 2.0 * pv * uu;
-  dz(P + mu) = -a * hh * q - 2.0 * a * pm * m / c;
-  if (!jac) return;
-  auto& J = *jac;
-  J.setZero();
-  const double d11 = s2 * s2 / q, d12 = -s1 * s2 / q, d22 = s1 * s1 / q;
-  J(h, h) = -uu;
-  J(h, u) = -hh;
-  J(theta, v) = 1.0;
-  J(u, h) = -3.0 * hh * hh + a * m * s1;
-  J(u, u) = -2.0 * uu;
-  J(u, v) = 2.0 * vv;
-  J(u, mu) = a * hh * s1;
-  J(u, P + u) = a * m * hh * d11;
-  J(u, P + v) = a * m * hh * d12;
-  J(v, h) = a * m * s2;
-  J(v, u) = -2.0 * vv;
-  J(v, v) = -2.0 * uu;
-  J(v, mu) = a * hh * s2;
-  J(v, P + u) = a * m * hh * d12;
-  J(v, P + v) = a * m * hh * d22;
-  J(mu, mu) = 2.0 * a * m / c;
-  J(P + h, h) = 6.0 * pu * hh - 2.0 * w * uu * ih2 * ih;
-  J(P + h, u) = ph + w * ih2;
-  J(P + h, mu) = -a * q;
-  J(P + h, P + h) = uu;
-  J(P + h, P + u) = 3.0 * hh * hh - a * m * s1;
-  J(P + h, P + v) = -a * m * s2;
-  J(P + u, h) = ph + w * ih2;
-  J(P + u, u) = 2.0 * pu;
-  J(P + u, v) = 2.0 * pv;
-  J(P + u, P + h) = hh;
-  J(P + u, P + u) = 2.0 * uu;
-  J(P + u, P + v) = 2.0 * vv;
-  J(P + v, u) = 2.0 * pv;
-  J(P + v, v) = -2.0 * pu;
-  J(P + v, P + theta) = -1.0;
-  J(P + v, P + u) = -2.0 * vv;
-  J(P + v, P + v) = 2.0 * uu;
-  J(P + mu, h) = -a * q;
-  J(P + mu, mu) = -2.0 * a * pm / c;
-  J(P + mu, P + u) = -a * hh * s1;
-  J(P + mu, P + v) = -a * hh * s2;
-  J(P + mu, P + mu) = -2.0 * a * m / c;
+}
+
+}  // namespace
+
+void full_thrust_flow(formulation f, const rocket& engine, double w, const vec10& z, vec10& dz,
+                      Eigen::Matrix<double, 10, 10>* jac) {
+  const Eigen::Matrix<double, 10, 10> I = Eigen::Matrix<double, 10, 10>::Identity();
+  const Eigen::Matrix<double, 10, 10>* Z = jac ? &I : nullptr;
+  if (f == formulation::polar)
+    flow<formulation::polar, 10>(engine, w, z, dz, Z, jac);
+  else
+    flow<formulation::huv, 10>(engine, w, z, dz, Z, jac);
 }
 
 // Automatic start by a cost homotopy on the throttle law, l2 = eps: the magnitude is
@@ -277,22 +253,22 @@ fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const v
   constexpr int M = 60;  // z and the five columns dz/dp(0)
   auto rhs_stm = [&](double, const ode::vec<M>& yv, ode::vec<M>& dy) {
     const vec10 z = yv.head<10>();
+    const Eigen::Matrix<double, 10, 5> Z = Eigen::Map<const Eigen::Matrix<double, 10, 5>>(yv.data() + 10);
     vec10 dz;
-    mat10 J;
-    full_thrust_flow(kind, eng, weight, z, dz, &J);
+    Eigen::Matrix<double, 10, 5> dZ;
+    flow<kind, 5>(eng, weight, z, dz, &Z, &dZ);
     dy.head<10>() = dz;
-    Eigen::Map<const Eigen::Matrix<double, 10, 5>> Z(yv.data() + 10);
-    Eigen::Map<Eigen::Matrix<double, 10, 5>> dZ(dy.data() + 10);
-    dZ.noalias() = J.lazyProduct(Z);  // coefficient-based: a GEMM call costs more at this size
+    Eigen::Map<Eigen::Matrix<double, 10, 5>>(dy.data() + 10) = dZ;
   };
   auto rhs = [eng, weight](double, const vec10& z, vec10& dz) {
-    full_thrust_flow(kind, eng, weight, z, dz, nullptr);
+    flow<kind, 1>(eng, weight, z, dz, nullptr, nullptr);
   };
   // F, and J when asked (then with the transition-matrix columns), at y by one propagation at
   // rtol tol; false when it fails.
   auto eval = [&](const vec7& y, double tol, vec7& F, mat7* J) {
     ode::options o;
     o.rtol = o.atol = tol;
+    o.initial_step = tf / 16;  // the start rule's first step is short and its growth gets rejected
     ++res.evaluations;
     if (!J) {
       vec10 z0;
@@ -342,7 +318,7 @@ fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const v
   // Damped Newton: the full step if it lowers |F|, else halved (at most 12 times).
   bool converged = false;
   for (int it = 0; it < 30; ++it) {
-    if (norm <= 1e-7 && tol == finest) {
+    if (norm <= 1e-6 && tol == finest) {
       converged = true;
       break;
     }
