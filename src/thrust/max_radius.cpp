@@ -166,7 +166,6 @@ struct huv_case {
   }  // (4.1)
 };
 
-using mat10 = Eigen::Matrix<double, 10, 10>;
 using vec7 = Eigen::Matrix<double, 7, 1>;
 using mat7 = Eigen::Matrix<double, 7, 7>;
 
@@ -223,11 +222,13 @@ vec7 shooting_residual(const vec10& zf, const vec7& y, const Eigen::Matrix<doubl
 }
 
 // The fast path: on data where the thrust stays on throughout (Bryson and Ho's), the bang-bang law
-// is the full-thrust law, whose flow and Jacobian full_thrust_flow() writes out. Damped Newton at
-// rtol 1e-8 on that flow (with the five columns dz/dp(0) of the transition matrix, not all ten),
-// from the costate guess; then chord iterations at 1e-14 whose last propagation is the solution's
-// evidence. Any propagation that meets Hbar_1 = 0 (a switch: the full-thrust law is not the
-// maximiser there), or a Newton stage that does not converge, hands over to the general path.
+// is the full-thrust law, whose flow and Jacobian full_thrust_flow() writes out. Damped Newton on
+// that flow (with the five columns dz/dp(0) of the transition matrix, not all ten; rtol 1e-5 far
+// from the root, 1e-8 at the end) from the costate guess, without looking at Hbar_1 (its root is
+// the extremal of "always on, steered along the primer vector", a candidate); then chord
+// iterations at 1e-14 whose last propagation is the solution's evidence, with an event on Hbar_1
+// falling through zero. A coast met there (the full-thrust law is not the maximiser), or a Newton
+// stage that does not converge, hands over to the general path.
 struct fast_result {
   bool ok = false;
   vec7 y;
@@ -298,8 +299,7 @@ fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const v
   y.tail<2>().setZero();
   vec7 F;
   mat7 J;
-  // nu from p(t_f) by least squares (as solve::shooting::complete_guess): with nu = 0, F's last
-  // five rows are p(t_f).
+  // nu from p(t_f) by least squares (as solve::shooting::complete_guess).
   double norm = 0.0, tol = 1e-5;
   {
     vec10 z0;
@@ -347,7 +347,7 @@ fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const v
     norm = F.norm();
   }
   if (!converged) return res;
-  res.stage = "full-thrust Newton at rtol 1e-8: " + std::to_string(res.iterations) + " iterations";
+  res.stage = "full-thrust Newton (rtol 1e-5 to 1e-8): " + std::to_string(res.iterations) + " iterations";
   // Chord iterations at rtol 1e-14, steps at most t_f / 32 (as the general path's evidence).
   const Eigen::PartialPivLU<mat7> lu(J);
   const std::array<ode::event<10>, 1> events{

@@ -18,6 +18,12 @@
 // makes lambda_mu > 0 before t_f, so Hbar_1 > 0 and the maximum principle itself keeps full thrust
 // (eq. 3.6); the solution's maximum-condition check confirms it.
 //
+// Fast path, tried first (max_radius_options::fast_path): damped Newton straight on the always-on
+// law from the circle's adjoint (below), with the hand-written full-thrust flow and Jacobian
+// (full_thrust_flow) and only the 5 transition-matrix columns the shooting uses, then chord
+// iterations at rtol 1e-14 whose last propagation is the solution's evidence; if it meets a coast
+// (Hbar_1 = 0) or does not converge, the general path below runs.
+//
 // Automatic start (no user guess), a homotopy on the throttle law with l2 = eps (magnitude
 // sat(sigma / eps, 0, a), the extremals of max r(t_f) - (eps/2) int |u|^2): at eps = 10 the thrust
 // is small and the shooting nearly linear, started from the adjoint of the running cost along the
