@@ -615,33 +615,8 @@ path_result energy_to_fuel(const orbit_transfer_problem& free_pb, double a, doub
 
 }  // namespace
 
-namespace {
-orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem, const orbit_transfer_options& options);
-}  // namespace
-
-// With closed-form coasts first; when that solve fails, again with the coasts integrated. The two
-// Newton paths see the same equations but differ in rounding where a relight grazes the threshold
-// (crossing rates ~1e-5 at a = 1 turn integration errors of 1e-12 into 1e-8 in the residual): at
-// a = 1 between the circles 1 and 1.5 the jumped path stalls at that floor where the integrated one
-// meets its tolerance (measured; tests/thrust/test_coast_jump.cpp).
 orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem,
                                              const orbit_transfer_options& options) {
-  orbit_transfer_solution s = solve_with_start(problem, options);
-  if (!problem.closed_form_coasts || s.summary.status == solve::status::optimal || s.summary.status == solve::status::infeasible)
-    return s;
-  orbit_transfer_problem integrated = problem;
-  integrated.closed_form_coasts = false;
-  orbit_transfer_solution t = solve_with_start(integrated, options);
-  t.stages.insert(t.stages.begin(), "with closed-form coasts: " + std::string(solve::to_string(s.summary.status)) +
-                                        " (" + s.summary.reason + "); solved again with the coasts integrated");
-  t.summary.iterations += s.summary.iterations;
-  t.summary.evaluations += s.summary.evaluations;
-  t.summary.wall_time += s.summary.wall_time;
-  return t;
-}
-
-namespace {
-orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem, const orbit_transfer_options& options) {
   problem.validate();
   const auto start = std::chrono::steady_clock::now();
   orbit_transfer_solution out;
@@ -686,8 +661,19 @@ orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem, 
       if (options.energy_homotopy_only) break;
       y = impulsive_start(free_pb, a, margin, Lf);
       r = count(transfer_shooting(free_pb, a, w, 0.0, 0.0), y);
+      std::string coasts;
+      if (!ok(r) && free_pb.closed_form_coasts) {
+        // The same start with the coasts integrated. Both Newton paths solve the same equations,
+        // but where a relight grazes the threshold (crossing rates ~1e-5 at a = 1 between the
+        // circles 1 and 1.5) the residual's rounding floor (~1e-8: integration error over the
+        // crossing rate) lets one path meet the tolerance and not the other (measured).
+        orbit_transfer_problem integrated = free_pb;
+        integrated.closed_form_coasts = false;
+        r = count(transfer_shooting(integrated, a, w, 0.0, 0.0), y);
+        coasts = ", coasts integrated (the closed-form path did not converge)";
+      }
       if (ok(r)) {
-        out.stages.push_back("bang-bang from the impulsive start (delta-v margin " + format_number(margin) +
+        out.stages.push_back("bang-bang from the impulsive start (delta-v margin " + format_number(margin) + coasts +
                              "): " + std::to_string(r.iterations) + " iterations");
         break;
       }
@@ -864,8 +850,6 @@ orbit_transfer_solution solve_with_start(const orbit_transfer_problem& problem, 
                   "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");
   return finish(solve::status::optimal, method);
 }
-}  // namespace
-
 
 std::vector<high_thrust_row> high_thrust_table(const orbit_transfer_problem& problem,
                                                const std::vector<double>& a_values) {
