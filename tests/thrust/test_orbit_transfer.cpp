@@ -633,17 +633,24 @@ TEST(OrbitTransfer, FormerlyFailingCaseSolvedByTheEnergyToFuelHomotopy) {
   expect_independently_optimal(s, 0.3, 0.3, 2.0);
 }
 
-// A three-burn extremal (circle 1 -> 3, a = 0.03, c = 0.3, found by the impulsive start): the
-// independent checks above.
+// Three- and four-burn extremals found by the solver (a = 0.03: circle 1 -> 3 with c = 0.3 and
+// c = 1, the latter solved since the closed-form coast jumps; circle 1 -> 6 with c = 3, four burns,
+// through the direct start's retry with integrated coasts): the independent checks above.
 TEST(OrbitTransfer, ThreeBurnTransferCheckedIndependently) {
-  orbit_transfer_problem p = circles(0.03);
-  p.engine.c = 0.3;
-  p.target_orbit = orbit_spec::circle(3.0);
-  const auto s = solve_orbit_transfer(p);
-  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
-  ASSERT_EQ(s.burns.size(), 3u);
-  expect_pmp_checks(s);
-  expect_independently_optimal(s, 0.03, 0.3, 3.0);
+  struct case_t {
+    double c, r2;
+    std::size_t burns;
+  };
+  for (const case_t k : {case_t{0.3, 3.0, 3}, case_t{1.0, 3.0, 3}, case_t{3.0, 6.0, 4}}) {
+    orbit_transfer_problem p = circles(0.03);
+    p.engine.c = k.c;
+    p.target_orbit = orbit_spec::circle(k.r2);
+    const auto s = solve_orbit_transfer(p);
+    ASSERT_EQ(s.summary.status, solve::status::optimal) << k.c << ", " << k.r2 << ": " << s.summary.reason;
+    ASSERT_EQ(s.burns.size(), k.burns) << k.c << ", " << k.r2;
+    expect_pmp_checks(s);
+    expect_independently_optimal(s, 0.03, k.c, k.r2);
+  }
 }
 
 }  // namespace
