@@ -212,12 +212,9 @@ wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& 
     z0.head<6>() = x0;
     out.program = piecewise_constant(merge_wheel_axes(ry, p, body_rates_of(z0, c, k), k));
   } else {
-    const Eigen::Vector2d b = wheels_initial_rates(x0ry, c);
-    if (b.norm() > 1e-12 * (1.0 + x0ry.norm()))
-      throw input_error("x0", "attitude: criterion: energy with wheels starts roll/yaw from rest in inertial space "
-                              "(eq. 2.18): x2 = c x3 and x4 = -c x1, got initial body rates (" +
-                              format_number(b(0)) + ", " + format_number(b(1)) + ")");
-    const auto ry = wheels_min_energy(Eigen::Vector2d(x0(0), x0(2)), T, k, c);
+    // Any x0: the body rates b of eq. (2.7) with the wheels at rest (the seed's relations need
+    // b = 0, eq. 2.18; the exact solver does not).
+    const auto ry = wheels_min_energy_from_state(x0ry, T, k, c);
     const auto p = wheels_pitch_energy_optimal(x0(4), x0(5), T, k);
     out.summary = combine_axes(ry.summary, p.summary);
     if (out.summary.status != solve::status::optimal) return out;

@@ -213,18 +213,20 @@ TEST(WheelsOpenLoop, LinearisedPlantReproducesTheMinimumEnergy) {
   std::printf("energy T = 2: mode %s, linear E %.9f, linearised-plant E %.9f (miss %.2e), nonlinear-plant E %.9f "
               "(miss %.3e)\n",
               r.mode.c_str(), r.linear_energy, r.response.energy, r.response.miss, nl.response.energy, nl.response.miss);
+  // Fig. 2.4's x0 (body rates b != 0, outside eq. 2.18): the exact solver's control, integrated
+  // on the linearised plant, reaches the origin with the solver's E.
+  const auto f = att::wheels_open_loop(plant, fig_2_4(), att::wheels_criterion::energy, 3.0, po);
+  ASSERT_EQ(f.summary.status, primer::solve::status::optimal) << f.summary.reason;
+  EXPECT_LT(f.response.miss, 1e-9);
+  EXPECT_TRUE(near(f.response.energy, f.linear_energy, 1e-9));
+  std::printf("energy T = 3 from Fig. 2.4's x0: mode %s, linear E %.9f, linearised-plant E %.9f (miss %.2e)\n",
+              f.mode.c_str(), f.linear_energy, f.response.energy, f.response.miss);
 }
 
 TEST(WheelsOpenLoop, RejectsBadInput) {
   auto plant = spherical(1.0, 0.1);
   plant.k = -1.0;
   EXPECT_THROW(att::linearise(plant, 0.0), primer::input_error);
-  try {
-    att::wheels_open_loop(spherical(1.0, 0.1), fig_2_4(), att::wheels_criterion::energy, 2.0);
-    FAIL() << "energy from non-zero body rates accepted";
-  } catch (const primer::input_error& e) {
-    EXPECT_NE(std::string(e.what()).find("eq. 2.18"), std::string::npos) << e.what();
-  }
   att::plant_options po;
   po.model = att::plant_model::seed_linear;
   EXPECT_THROW(att::apply_open_loop(spherical(1.0, 0.1), fig_2_4(), att::piecewise_constant({}), po),

@@ -198,8 +198,11 @@ TEST(Cli, WheelsOnTheNonlinearPlant) {
     EXPECT_EQ(e.code, 2) << args << ": " << e.out;
     return nlohmann::json::parse(e.out).value("field", std::string());
   };
-  // Minimum energy needs roll/yaw at rest in inertial space (eq. 2.18); Fig. 2.4's x0 is not.
-  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set criterion=energy --set T=2"), "x0");
+  // Minimum energy open loop from Fig. 2.4's x0 (body rates b != 0, outside the seed's eq. 2.18):
+  // solved by the exact solver; the nonlinear plant misses the origin and says by how much.
+  const auto eo = run("solve " + example("wheels_all_nonlinear.yaml") + " --set criterion=energy --set T=3 --json");
+  ASSERT_EQ(eo.code, 0) << eo.out;
+  EXPECT_GT(nlohmann::json::parse(eo.out)["terminal_miss"].get<double>(), 1e-6);
   // The wheels' minimum-energy closed loop: Fig. 2.4's x0 (b != 0) is taken; cost is the energy;
   // T below the minimum settling time is infeasible with the minimum; a bad sample period is named.
   const auto en = run("solve " + example("wheels_all_energy_closed_loop.yaml") + " --json");

@@ -152,7 +152,7 @@ struct wheels_open_loop_result {
 // criterion time: wheels_time_optimal (roll/yaw) and wheels_pitch_time_optimal; an axis that has
 // settled first holds u = -k b (zero motor torque: the voltage balances the wheel's back-EMF k b of
 // eq. 2.3), since with b != 0 the origin of eq. (2.4) is an equilibrium only under that voltage. energy:
-// wheels_min_energy (needs b1 = b2 = 0, eq. 2.18: input_error otherwise) and
+// wheels_min_energy_from_state (any x0: b of eq. 2.7; the seed's case b = 0 is eq. 2.18) and
 // wheels_pitch_energy_optimal over T.
 wheels_open_loop_result wheels_open_loop(const wheeled_body& plant, const vec6& x0, wheels_criterion criterion,
                                          double T = 0.0, const plant_options& options = {});
