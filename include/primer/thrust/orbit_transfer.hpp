@@ -50,8 +50,12 @@
 // by continuation from the free solution.
 // If both fail: the energy-to-fuel homotopy (below) at a fixed duration, then the duration
 // released.
+// The shooting's propagations jump the coasts in closed form (thrust/coast_jump.hpp; the
+// solution's evidence is integrated); where the direct bang-bang shot from the impulsive start
+// does not converge that way, it is shot again with the coasts integrated before any homotopy.
 // Covered: burn arcs from about 5 degrees up (a <= 1 for the circles 1 -> 1.5 with c = 1; a = 2
-// ends not_converged), two-burn transfers.
+// and 5 end not_converged); two, three and four burns found by the solver (docs/VALIDATION.md:
+// circle 1 -> r2 <= 6, 34 of 36 cases of the sweep; r2 = 6, c = 0.3, a = 0.1 and 0.3 fail).
 //
 // Energy criterion (criterion::energy): minimise (1/2) int |u|^2 dt with |u| <= a, same dynamics
 // (3.7), boundary conditions and transversality as fuel (they do not involve the running cost),
