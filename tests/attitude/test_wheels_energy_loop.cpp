@@ -24,25 +24,15 @@
 #include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
 #include "support/tolerance.hpp"
+#include "wheel_cases.hpp"
 
 namespace {
 
 namespace att = primer::attitude;
 using att::vec6;
+using primer::test::fig_2_4;
 using primer::test::near;
-
-att::wheeled_body spherical(double k, double c) {
-  att::wheeled_body p;
-  p.k = k;
-  p.body.orbit.c = c;
-  return p;
-}
-
-vec6 fig_2_4() {
-  vec6 x;
-  x << 0.074, 0.013, 0.134, -0.007, 0.100, 0.000;
-  return x;
-}
+using primer::test::spherical;
 
 // E of eq. (2.21) (b of eq. 2.7) for both axes from x0 with the wheels at rest, by the linear solvers.
 double linear_energy(const vec6& x0, double T, double k, double c) {

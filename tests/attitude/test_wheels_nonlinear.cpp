@@ -17,31 +17,21 @@
 #include "primer/attitude/wheels_roll_yaw.hpp"
 #include "primer/error.hpp"
 #include "support/tolerance.hpp"
+#include "wheel_cases.hpp"
 
 namespace {
 
 namespace att = primer::attitude;
 using att::vec6;
 using att::vec9;
+using primer::test::fig_2_4;
 using primer::test::near;
-
-att::wheeled_body spherical(double k, double c) {
-  att::wheeled_body p;
-  p.k = k;
-  p.body.orbit.c = c;
-  return p;
-}
+using primer::test::spherical;
 
 // The body-rate deviation of eq. (1.4) linearised: (x2 - c x3, x4 + c x1, x6).
 Eigen::Vector3d linear_rate(const vec6& x, double c) { return {x(1) - c * x(2), x(3) + c * x(0), x(5)}; }
 
 double max_abs_of(const vec6& x) { return x.lpNorm<Eigen::Infinity>(); }
-
-vec6 fig_2_4() {
-  vec6 x;
-  x << 0.074, 0.013, 0.134, -0.007, 0.100, 0.000;
-  return x;
-}
 
 // On the invariant y = k (b - L x) of eq. (2.3), the Jacobian of the plant at rest is eqs.
 // (2.4)-(2.5) with the b of eqs. (2.7)-(2.8): checked against the linear wheel models' own drift
