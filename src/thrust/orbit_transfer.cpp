@@ -226,7 +226,7 @@ class transfer_shooting {
   transfer_shooting(const orbit_transfer_problem& pb, double a, weights w, double duration,
                     double angle)
       : m_pb(pb), m_L(layout_of(pb)), m_a(a), m_l1(w.l1), m_duration(duration),
-        m_angle(angle), m_sys(make_system(pb.engine.c, a, w)) {
+        m_angle(angle), m_sys(make_system(pb.engine.c, a, w)), m_flow(m_sys, pb.closed_form_coasts) {
     m_prop.ode.rtol = m_prop.ode.atol = 1e-12;
     m_prop.max_switches = 40;
     m_prop.max_step_fraction = 1.0 / 64;
@@ -304,8 +304,7 @@ class transfer_shooting {
     if (!(za(polar::r) > 0)) return false;
     ode::hybrid_options opt = m_prop;
     opt.stm = J != nullptr;
-    const auto out = ode::propagate(coast_jumping<system>(m_sys, m_pb.closed_form_coasts), m_sys.mode_at(0.0, za), 0.0,
-                                    za, t_f, opt);
+    const auto out = ode::propagate(m_flow, m_sys.mode_at(0.0, za), 0.0, za, t_f, opt);
     if (out.status != ode::status::completed) {
       // A trial step of the dogleg that spends the whole mass (mu -> infinity) or falls into the
       // centre: a large residual makes the trust region reject it and shrink, where a failed
@@ -358,6 +357,7 @@ class transfer_shooting {
   layout m_L;
   double m_a, m_l1, m_duration, m_angle;
   system m_sys;
+  coast_jumping<system> m_flow;  // m_sys with its coasts in closed form (when the problem asks)
   ode::hybrid_options m_prop;
 };
 
