@@ -3,6 +3,70 @@
 #include <unsupported/Eigen/NonLinearOptimization>
 
 #include <cmath>
+#include <vector>
+
+// Eigen 3.4's Broyden update of the QR factors, internal::r1updt (r1updt.h), has a slip in its
+// second loop: when the spike element w[j] is exactly zero it sets v_givens[j] to the identity
+// where it should set w_givens[j]. So the rotation of the first loop is lost and r1mpyq then
+// applies to Q and Q^T F a rotation w_givens[j] that JacobiRotation's default constructor left
+// uninitialised (valgrind: "depends on uninitialised value(s)" in dogleg.h). Exact zeros arise
+// when the system decouples (the out-of-plane part of a coplanar transfer, an equation met at the
+// start); the iterates then depend on what the heap holds. Eigen has no option to avoid the
+// routine, so this explicit specialisation for double, declared before HybridNonLinearSolver is
+// instantiated below (the only instantiation in primer), replaces it with MINPACK's r1updt
+// (More, Garbow, Hillstrom 1980) for the square case the solver uses: the same two sweeps of
+// Givens rotations, with an exact zero stored as the identity in the set it belongs to. Tested by
+// tests/solve/test_nonlinear.cpp (DecoupledSystem...WhateverTheHeapHolds), which fails with the
+// library's routine.
+namespace Eigen::internal {
+template <>
+void r1updt<double>(Matrix<double, Dynamic, Dynamic>& s, const Matrix<double, Dynamic, 1>& u,
+                    std::vector<JacobiRotation<double>>& v_givens, std::vector<JacobiRotation<double>>& w_givens,
+                    Matrix<double, Dynamic, 1>& v, Matrix<double, Dynamic, 1>& w, bool* sing) {
+  const Index n = s.cols();
+  eigen_assert(s.rows() == n && u.size() == n && v.size() == n && w.size() == n);
+  const JacobiRotation<double> identity(1.0, 0.0);
+  JacobiRotation<double> g;
+  // Sweep 1: rotate v onto the last unit vector, which turns the upper triangle s into upper
+  // Hessenberg form with a spike in the last column, kept in w.
+  w[n - 1] = s(n - 1, n - 1);
+  for (Index j = n - 2; j >= 0; --j) {
+    w[j] = 0.0;
+    if (v[j] == 0.0) {
+      v_givens[j] = identity;
+      continue;
+    }
+    g.makeGivens(-v[n - 1], v[j]);
+    v[n - 1] = g.s() * v[j] + g.c() * v[n - 1];
+    v_givens[j] = g;
+    for (Index i = j; i < n; ++i) {
+      const double sji = s(j, i);
+      s(j, i) = g.c() * sji - g.s() * w[i];
+      w[i] = g.s() * sji + g.c() * w[i];
+    }
+  }
+  // The rank-one update enters the spike.
+  w += v[n - 1] * u;
+  // Sweep 2: eliminate the spike, restoring the upper triangle.
+  *sing = false;
+  for (Index j = 0; j < n - 1; ++j) {
+    if (w[j] == 0.0) {
+      w_givens[j] = identity;  // Eigen 3.4 writes v_givens[j] here
+    } else {
+      g.makeGivens(-s(j, j), w[j]);
+      for (Index i = j; i < n; ++i) {
+        const double sji = s(j, i);
+        s(j, i) = g.c() * sji + g.s() * w[i];
+        w[i] = -g.s() * sji + g.c() * w[i];
+      }
+      w_givens[j] = g;
+    }
+    if (s(j, j) == 0.0) *sing = true;
+  }
+  s(n - 1, n - 1) = w[n - 1];
+  if (s(n - 1, n - 1) == 0.0) *sing = true;
+}
+}  // namespace Eigen::internal
 
 namespace primer::solve {
 
@@ -60,12 +124,6 @@ nonlinear_result solve_nonlinear(const residual_function& f, const Eigen::Vector
     res.status = nonlinear_status::converged;
     return res;
   }
-  // Known defect, not guarded here (see tests/solve/test_nonlinear.cpp, DISABLED_Decoupled...):
-  // Eigen 3.4's Broyden update (r1updt.h) sets v_givens[j] to the identity where it should set
-  // w_givens[j] when the spike element w[j] is exactly zero, so r1mpyq then applies a rotation
-  // left uninitialised by JacobiRotation's default constructor to Q and Q^T F. Exact zeros arise
-  // when the system decouples (e.g. the out-of-plane part of a coplanar transfer); the result
-  // then depends on the heap (valgrind: uninitialised reads in dogleg.h).
   functor fn{f};
   Eigen::HybridNonLinearSolver<functor> solver(fn);
   solver.parameters.factor = opt.step_bound;

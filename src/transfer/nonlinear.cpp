@@ -228,9 +228,11 @@ struct shooting_function {
 };
 
 // Newton's method with the exact Jacobian and backtracking on |F| (halving the step until |F|
-// falls, at most 12 times). Not solve::solve_nonlinear (Powell's hybrid, Eigen's hybrj port):
-// on coplanar transfers, whose out-of-plane residuals are exactly zero, its dogleg step reads
-// uninitialised memory (valgrind, Eigen 3.4 dogleg.h), and the outcome depended on the heap.
+// falls, at most 12 times). Written when solve::solve_nonlinear (Powell's hybrid, Eigen's hybrj
+// port) read uninitialised memory on coplanar transfers (exact zeros in the Broyden update; now
+// mended in src/solve/nonlinear.cpp). Kept: swapped for the hybrid method, the direct shot from
+// the linear start of NonlinearTransfer.HomotopyInTheBoundaryConditions (a = 1.5, T = 8) no
+// longer ends on the extremal that test expects to be beaten by the homotopy (checked 2026-12-20).
 solve::nonlinear_result damped_newton(const shooting_function& f, const Eigen::VectorXd& y0,
                                       const solve::nonlinear_options& opt) {
   solve::nonlinear_result res;

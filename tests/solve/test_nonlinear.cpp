@@ -91,8 +91,8 @@ void dirty_heap(unsigned char byte) {
   }
 }
 
-// Disabled: fails with the current wrapper (Eigen 3.4 r1updt defect, src/solve/nonlinear.cpp).
-TEST(Nonlinear, DISABLED_DecoupledSystemWithAnEquationMetAtTheStartConvergesWhateverTheHeapHolds) {
+// With Eigen 3.4's own r1updt this fails for some heap patterns; src/solve/nonlinear.cpp replaces it.
+TEST(Nonlinear, DecoupledSystemWithAnEquationMetAtTheStartConvergesWhateverTheHeapHolds) {
   for (const unsigned char byte : {0x00, 0x3f, 0xff}) {
     dirty_heap(byte);
     const auto r = solve::solve_nonlinear(decoupled, Eigen::Vector2d(0.0, 0.0));
