@@ -140,4 +140,33 @@ TEST(MaxRadiusFast, SameExtremalAsTheGeneralPath) {
   }
 }
 
+// The fast path's min Hbar_1 (exact at the step points and midpoints, a Hermite model of z between
+// with Brent's minimiser at each local minimum, less the model's error measured at the midpoint)
+// against a dense sampling of the same extremal: 4001 points of its dense output, Hbar_1 of
+// eq. (3.5) evaluated afresh. It is a lower estimate: not above the dense minimum, and below it
+// by no more than the Hermite error (measured 1e-6 to 2e-6 at t_f = 3.32 and 1, where the
+// minimum is sharp: the primer nearly vanishes; 8 samples per step miss it by 2e-6).
+TEST(MaxRadiusFast, MinimumSwitchingFunctionIsALowerEstimateOfADenseSampling) {
+  for (const formulation f : {formulation::polar, formulation::huv}) {
+    for (const double tf : {3.32, 1.0}) {
+      max_radius_problem p;
+      p.formulation = f;
+      p.tf = tf;
+      const auto s = solve_max_radius(p);
+      ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+      ASSERT_EQ(s.stages.front().rfind("full-thrust Newton", 0), 0u) << s.stages.front();
+      double dense = std::numeric_limits<double>::infinity();
+      for (int k = 0; k <= 4000; ++k) {
+        const Eigen::Matrix<double, 10, 1> z = s.extremal.flow.state(tf * k / 4000.0);
+        const vec5 x = z.head<5>(), l = z.tail<5>();
+        dense = std::min(dense, f == formulation::polar ? polar_h1_max(x, l, p.engine.c)
+                                                        : huv_h1_max(x, l, p.engine.c));
+      }
+      EXPECT_LE(s.min_switching, dense + 1e-12) << "tf " << tf;
+      EXPECT_GE(s.min_switching, dense - 1e-5) << "tf " << tf;
+      EXPECT_GT(s.min_switching, 0.0);
+    }
+  }
+}
+
 }  // namespace
