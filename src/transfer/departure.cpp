@@ -185,18 +185,38 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
   if (linear.empty()) linear.emplace_back(m.value, m.argument);
   std::sort(linear.begin(), linear.end());
   if (static_cast<int>(linear.size()) > o.candidates) linear.resize(o.candidates);
+  std::vector<double> half_width;  // of each candidate's Brent bracket
   for (const auto& [jl, t] : linear) {
     res.candidates.push_back(t);
     res.candidate_costs.push_back(solve_at(t));
+    half_width.push_back(two_pi / o.search.scan_points);
   }
+  // The nonlinear scan, for minima of the nonlinear J away from the linear ones.
+  if (!m.flat)
+    for (int k = 0; k < o.nonlinear_scan; ++k) {
+      const double t = two_pi * k / o.nonlinear_scan;
+      res.candidates.push_back(t);
+      res.candidate_costs.push_back(solve_at(t));
+      half_width.push_back(two_pi / o.nonlinear_scan);
+    }
   const double best_candidate =
       *std::min_element(res.candidate_costs.begin(), res.candidate_costs.end());
   // Brent on the nonlinear J from each candidate within the margin (none when the scan was flat:
-  // J does not depend on tau0).
-  const double h = two_pi / o.search.scan_points;
+  // J does not depend on tau0). A scan point is refined only where the scan has a local minimum
+  // (not above either neighbour), so that two neighbours of one minimum do not both walk to it.
+  const std::size_t first_scan = linear.size();
+  auto scan_local_minimum = [&](std::size_t k) {
+    if (k < first_scan) return true;
+    const std::size_t n = res.candidates.size() - first_scan, i = k - first_scan;
+    const double j = res.candidate_costs[k];
+    return j <= res.candidate_costs[first_scan + (i + n - 1) % n] &&
+           j <= res.candidate_costs[first_scan + (i + 1) % n];
+  };
   if (!m.flat && std::isfinite(best_candidate)) {
     for (std::size_t k = 0; k < res.candidates.size(); ++k) {
       if (!(res.candidate_costs[k] <= best_candidate * (1.0 + o.refine_margin))) continue;
+      if (!scan_local_minimum(k)) continue;
+      const double h = half_width[k];
       double centre = res.candidates[k];
       for (int walk = 0; walk < 5; ++walk) {
         std::uintmax_t iters = 60;
@@ -219,8 +239,9 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
   res.cost = res.solution.summary.status == solve::status::optimal ? res.solution.cost : inf;
   res.summary = res.solution.summary;
   if (res.summary.status == solve::status::optimal)
-    res.summary.reason += "; tau0 the best of " + std::to_string(res.candidates.size()) +
-                          " minima of the linear J refined by Brent's method on the nonlinear J (" +
+    res.summary.reason += "; tau0 the best of " + std::to_string(linear.size()) +
+                          " minima of the linear J and " + std::to_string(res.candidates.size() - linear.size()) +
+                          " evenly spaced departures, refined by Brent's method on the nonlinear J (" +
                           std::to_string(res.nonlinear_solves) + " nonlinear solves)";
   else
     res.summary.reason = "no nonlinear solve of the departure search converged (" +

@@ -303,4 +303,35 @@ TEST(TransferDeparture, CoplanarCirclesAreFlat) {
   EXPECT_TRUE(near(d.cost, solve_nonlinear(pb).cost, 1e-9));
 }
 
+// A nonlinear minimum far from every linear one: e0 = 0.1 to the circle a = 1.6 in T = 9. The
+// Tschauner-Hempel J has its minima elsewhere (measured: the search from them alone, with
+// nonlinear_scan = 0, ends at tau0 = 2.44 with J 17 % above the optimum, in 61 solves); the
+// nonlinear scan finds the optimum (tau0 = 4.16). Checked against a brute-force grid of 24
+// nonlinear solves.
+TEST(TransferDeparture, NonlinearScanFindsAMinimumFarFromEveryLinearMinimum) {
+  nonlinear_problem pb;
+  pb.initial_orbit.e = 0.1;
+  pb.target_orbit.a = 1.6;
+  pb.T = 9.0;
+  const auto d = nonlinear_departure(pb);
+  ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
+  auto cost = [&](double t) {
+    nonlinear_problem q = pb;
+    q.tau0 = t;
+    const auto s = solve_nonlinear(q);
+    return s.summary.status == primer::solve::status::optimal ? s.cost : 1e300;
+  };
+  constexpr int n = 24;
+  const auto [arg, best] = grid_minimum(cost, n);
+  EXPECT_LE(d.cost, best * (1 + 1e-12));
+  EXPECT_LT(circular_distance(d.tau0, arg), 2 * pi / n);
+  EXPECT_GT(cost(d.tau0 + 1e-3), d.cost);
+  EXPECT_GT(cost(d.tau0 - 1e-3), d.cost);
+  // Far from every linear minimum (the first candidates are the linear minima).
+  const int linear_minima = std::min(d.local_minima, transfer_departure_options{}.candidates);
+  ASSERT_GE(linear_minima, 1);
+  for (int k = 0; k < linear_minima; ++k)
+    EXPECT_GT(circular_distance(d.tau0, d.candidates[k]), 0.5) << d.candidates[k];
+}
+
 }  // namespace

@@ -79,12 +79,16 @@ departure_result optimal_departure(const rotating_frame_problem& pb,
 // best of its local minima, then Brent's method on the nonlinear J (each evaluation a
 // solve_nonlinear) from every candidate whose nonlinear J is within refine_margin of the best, on
 // the bracket of one scan spacing either side; a minimum at a bracket end moves the bracket there
-// (at most 4 times). A failed nonlinear solve counts as J = +inf. Simplification: the nonlinear
-// minimum is taken to lie near a minimum of the linear J (the best `candidates` of them); a
-// nonlinear minimum with no linear one near it is not found.
+// (at most 4 times). A failed nonlinear solve counts as J = +inf. So that a nonlinear minimum with
+// no linear minimum near it is found too, the nonlinear J is also solved at `nonlinear_scan`
+// evenly spaced tau0 (k 2 pi / nonlinear_scan), each a candidate refined like the others on the
+// bracket of its own spacing either side (skipped when the linear J is flat: then J does not
+// depend on tau0). Simplification left: a nonlinear minimum narrower than that spacing and away
+// from every linear minimum can still be missed.
 struct transfer_departure_options {
   periodic_search_options search;  // the scan of the linear J
   int candidates = 3;              // nonlinear: solves at the best linear minima, >= 1
+  int nonlinear_scan = 8;          // nonlinear: solves at evenly spaced tau0 as well, >= 0
   double refine_margin = 0.05;     // nonlinear: refine candidates within this of the best J
   int bits = 20;                   // nonlinear Brent: tau0 to about 2^(1 - bits)
   nonlinear_options solver;  // the nonlinear solves
@@ -99,7 +103,8 @@ struct transfer_departure_result {
   int linear_evaluations = 0;                   // linear J evaluations
   int nonlinear_solves = 0;                     // nonlinear: solve_nonlinear calls
   bool flat = false;                            // the linear J independent of tau0
-  std::vector<double> candidates;        // nonlinear: the tau0 solved nonlinearly (linear minima)
+  std::vector<double> candidates;        // nonlinear: the tau0 solved as candidates (the linear
+                                         // minima, then the nonlinear scan's points)
   std::vector<double> candidate_costs;   // their nonlinear J (+inf: failed)
 };
 
