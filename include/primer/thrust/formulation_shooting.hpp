@@ -1,0 +1,112 @@
+#pragma once
+// Shooting genuinely in the formulations of seed 002 sections 6 (psi as a state) and 7 (orbital
+// linear, theta the independent variable): the unknowns are that formulation's initial
+// multipliers (and the free end of its independent variable), the propagation integrates its own
+// Hamiltonian equations, and the boundary and transversality conditions are written in it.
+//
+// One mechanism for every case (formulation_shooting.cpp): a "case" gives the initial point of F
+// as a function of the unknowns y, the end of the independent variable, the residual of the
+// end conditions and the invariants to watch; the shooting is Powell's hybrid method
+// (solve/nonlinear.hpp) on F's residual with a central-difference Jacobian of F's propagation,
+// the evidence a propagation at rtol 1e-13 whose every step point is checked.
+//
+// psi_state (thrust/psi_state.hpp, eqs. 6.1-6.8): state (r, theta, u_lambda, psi, mu), multipliers
+// (lambda_r, lambda_theta, lambda, lambda_psi, lambda_mu), Hamiltonian H = H0 + a xi mu H1
+// (6.5), integrated by psi_state_system (the switching guard H1 = 0 finds the burns).
+//   Unknowns: (lambda_r, lambda_theta, lambda, psi, lambda_mu) at departure; (u_lambda,
+//   lambda_psi) follow from the departure velocity by (6.3), which is the departure manifold
+//   u_r = u_r(a), u_theta = u_theta(a) written in F's variables; plus t(b) when the duration is
+//   free. End conditions: the terminal manifold (u_r = 0, u_theta = r^{-1/2}) involves u_r and
+//   u_theta, which in F are functions of state AND multipliers (6.4): it is not a manifold of F's
+//   state, so its transversality cannot be written as lambda(b) = -dJ/dx(b) in F. They are
+//   imposed by mapping F's end point to polar by the canonical transformation (6.2)-(6.4)
+//   (to_polar) and applying the polar conditions there: equivalent, because the map is canonical
+//   (a Mathieu transformation, eq. 1.11: it carries the Lagrangian manifold of admissible end
+//   points and the Hamiltonian flow of one formulation onto the other's). The fuel problem's
+//   departure condition H1(a) = 0 is F's own function (6.5).
+// orbital_linear (thrust/orbital_linear.hpp, eqs. 7.1-7.8): extended state X = (z, t, u_r,
+//   u_theta, mu), multipliers Lambda, Hamiltonian K; pmp::extremal_system of
+//   orbital_linear_model (Mayer form: no running cost, time weight 0, so the engine's H is K) with
+//   the ball set's bang-bang magnitude law on [0, a] at threshold 0 (sigma = mu K1max, the sign of
+//   Hbar_1). The map (7.1)-(7.2) is a point transformation (with the change of independent
+//   variable), so the end conditions are derived in F itself (docs/SEEDS.md, "Shooting in the
+//   formulations of sections 6 and 7"):
+//   Bryson-Ho (J = -r(b) = -1 / (z u_theta)): unknowns Lambda(0) and theta(b); at b
+//     u_r = 0, u_theta - z = 0 (circular: 7.10-7.13 with e = 0), t - t_f = 0, Lambda_mu = 0,
+//     Lambda_z + Lambda_u_theta + 2 / z^3 = 0, K = 0 (theta(b) free).
+//   Fuel between circles (J = -M(b) = -1 / mu(b), angle and duration free, departure point free):
+//     unknowns Lambda(0) and theta(b); at b z = u_theta = r_b^{-1/2}, u_r = 0, Lambda_mu = -1 / mu^2,
+//     K = 0; at a sigma = 0 (the first burn starts at departure: the departure-coast symmetry, as
+//     in the polar solver) in place of Lambda_t = 0, which then holds (K(a) = Lambda_t / (z
+//     u_theta^2) on the circle) and is reported as a check.
+//
+// Initial guesses (never a user's): first the polar solver's own automatic start mapped into F
+// (Bryson-Ho: the adjoint along the uncontrolled circle from lambda(t_f) = e_r, that is the polar
+// engine's p(t_f) = 0 with lambda = p + e_r, and theta(b) = t_f / r0^{3/2}); if Newton from it fails,
+// the converged polar solution mapped into F (to_psi_state / to_orbital_linear at departure, and its
+// duration and polar angle). Fuel: the polar solver's automatic (impulsive) start is internal to
+// orbit_transfer.cpp, so the fuel shots start from the converged polar solution mapped into F
+// (named in `stages`).
+//
+// Covered: criterion final_radius (any a, c, t_f, r0 the polar solver solves with full thrust) and
+// criterion fuel between two circles with departure point, duration and polar angle free (any
+// number of burns: the switches are found by the guards), in both formulations. Not covered (an
+// input_error naming the field): energy; fuel with a fixed duration, polar angle, departure state
+// or non-circular orbits.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "primer/ode/hybrid.hpp"
+#include "primer/solve/summary.hpp"
+#include "primer/thrust/coast.hpp"
+#include "primer/thrust/max_radius.hpp"
+#include "primer/thrust/orbit_transfer.hpp"
+
+namespace primer::thrust {
+
+// The formulations shot by this file (the polar and (h, u, v) ones are max_radius.hpp's and
+// orbit_transfer.hpp's).
+enum class canonical_formulation { psi_state, orbital_linear };
+const char* to_string(canonical_formulation f);
+
+struct formulation_shot {
+  solve::summary summary;  // status, reason, iterations, residual_norm (F's shooting function),
+                           // hamiltonian_drift (H for psi_state, K for orbital_linear),
+                           // max_condition_violation, switching_residual
+  canonical_formulation formulation = canonical_formulation::psi_state;
+  Eigen::VectorXd unknowns;            // F's unknowns at the root (see the header)
+  Eigen::VectorXd boundary_residuals;  // F's shooting function there
+  double cost = 0.0;          // final_radius: r(t_f); fuel: the propellant 1 - M(b)
+  double final_radius = 0.0;  // r(b)
+  double final_mass = 0.0;    // M(b) / M(a)
+  double duration = 0.0;      // t(b) - t(a)
+  double polar_angle = 0.0;   // theta(b) - theta(a)
+  double hamiltonian = 0.0;        // H (psi_state) or K (orbital_linear) at departure
+  double hamiltonian_drift = 0.0;  // max |H - H(a)| or |K - K(a)| over the step points
+  double lambda_t = 0.0;           // orbital_linear: Lambda_t = -H (the duration's constant)
+  double lambda_t_drift = 0.0;     // max |Lambda_t - Lambda_t(a)|
+  double lambda_theta = 0.0;       // psi_state: the polar angle's constant (-K)
+  std::vector<double> switch_times;  // t of the engine's cutoffs and relights
+  // The polar solver's answer on the same problem and the difference (cost - polar_cost).
+  solve::status polar_status = solve::status::not_converged;
+  double polar_cost = 0.0;
+  double cost_difference = 0.0;
+  std::vector<std::string> stages;
+  // The evidence propagation in F (independent variable t or theta), with its dense output.
+  ode::hybrid_outcome<10> flow;
+  double c = 1.0;  // exhaust velocity (for polar_at)
+};
+
+// Bryson and Ho's maximum radius shot in F (problem.formulation is not used). The polar solver
+// (solve_max_radius) runs too, for the comparison and the second start.
+formulation_shot shoot_max_radius(const max_radius_problem& problem, canonical_formulation f);
+
+// Minimum fuel shot in F. Throws primer::input_error (field named) outside the covered cases.
+formulation_shot shoot_fuel(const orbit_transfer_problem& problem, canonical_formulation f);
+
+// The solution at time t (in [0, duration]) mapped to polar with the seed's (Mayer) multipliers,
+// by (6.2)-(6.4) or (7.1)-(7.2); for orbital_linear the theta of t is found on the dense output.
+polar_point polar_at(const formulation_shot& s, double t);
+
+}  // namespace primer::thrust
