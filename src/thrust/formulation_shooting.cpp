@@ -102,6 +102,8 @@ struct psi_case {
   }
   [[nodiscard]] double switching(int, double, const vec10& z) const { return system.switching(z); }
   [[nodiscard]] double time_of(double s, const vec10&) const { return s; }
+  [[nodiscard]] bool coasting(int mode) const { return mode == 0; }
+  [[nodiscard]] bool trims_final_coast() const { return fuel; }
 };
 
 // ---- orbital linear, theta independent (section 7) ------------------------------------------
@@ -162,6 +164,8 @@ struct ol_case {
   }
   [[nodiscard]] double switching(int, double s, const vec10& z) const { return system.switching(s, z)(0); }
   [[nodiscard]] double time_of(double, const vec10& z) const { return z(orbital_linear::t); }
+  [[nodiscard]] bool coasting(int mode) const { return mode == system.law(0).piece_of(-1.0); }
+  [[nodiscard]] bool trims_final_coast() const { return fuel; }
 };
 
 // The theta at which t reaches t1 on the flow of F's initial mode from the unknowns y (their
@@ -340,7 +344,7 @@ void shoot(const Case& c, const std::vector<std::pair<std::string, vecX>>& start
     sum.iterations += r2.iterations;
     sum.evaluations += r2.evaluations;
     out.stages.push_back(in + name + ": " + method + ", " + std::to_string(r1.iterations) +
-                         " iterations at rtol 1e-10; damped Newton at rtol 1e-13, " + std::to_string(r2.iterations) +
+                         " Jacobians at rtol 1e-10; damped Newton at rtol 1e-13, " + std::to_string(r2.iterations) +
                          " iterations" + (r2.converged ? "" : " (" + r2.failure + ")"));
     if (r2.converged) {
       converged = true;
@@ -359,6 +363,21 @@ void shoot(const Case& c, const std::vector<std::pair<std::string, vecX>>& start
   vec10 z0;
   if (!propagate(c, y, tight, true, z0, out.flow))
     return finish(solve::status::not_converged, "the evidence propagation failed");
+  // Fuel with the duration and the angle free: a coast on the target circle after the last burn
+  // changes nothing the end conditions see (r, u_r, u_theta, lambda_theta, lambda_mu are constant
+  // there), so the roots form a family and Newton may stop on any member. The member reported is
+  // the one that arrives at the end of the last burn (as the polar solver's): the end moved back
+  // to the last cutoff, the evidence propagated again.
+  if (c.trims_final_coast() && !out.flow.switches.empty() && c.coasting(out.flow.final_mode)) {
+    const auto& last = out.flow.switches.back();
+    if (std::abs(out.flow.t - last.t) > 1e-9 * (1.0 + std::abs(out.flow.t))) {
+      y(y.size() - 1) = last.t;
+      out.stages.push_back("end moved back from a coast on the target circle to the last cutoff (s = " +
+                           format_number(last.t) + ")");
+      if (!propagate(c, y, tight, true, z0, out.flow))
+        return finish(solve::status::not_converged, "the evidence propagation failed");
+    }
+  }
   out.unknowns = y;
   out.boundary_residuals = c.residual(z0, out.flow, y);
   sum.residual_norm = out.boundary_residuals.norm();
@@ -400,6 +419,47 @@ void compare(formulation_shot& s, solve::status polar_status, double polar_cost)
   s.polar_status = polar_status;
   s.polar_cost = polar_cost;
   s.cost_difference = s.summary.status == solve::status::optimal ? s.cost - polar_cost : nan;
+}
+
+// The polar solver's impulsive start (orbit_transfer.hpp, orbit_transfer.cpp's impulsive_start,
+// which is internal there), written again for the circles this file covers: the Hohmann
+// transfer's primer at the departure apse, eq. (7.28) through hohmann_primer, scaled so that
+// H1 = 0 there (|lambda_u| = M(b) / c, lambda_mu = -M(b) in the Mayer scale of J = -M(b)), carried
+// back along the departure circle by half the first burn, the impulses inflated by `margin`
+// (finite burns lose delta-v to gravity). Duration: the half ellipse plus half the two burns;
+// polar angle: pi plus the angles of the half burns on the two circles.
+struct impulsive_guess {
+  polar_point departure;
+  double duration = 0.0, polar_angle = 0.0;
+};
+impulsive_guess impulsive_start(const orbit_transfer_problem& pb, double margin) {
+  const double c = pb.engine.c, a = pb.engine.a;
+  const impulsive_transfer imp = apse_to_apse(pb.initial_orbit, pb.target_orbit);
+  const double m1 = std::exp(-(1 + margin) * imp.dv1 / c);
+  const double mf = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
+  const double t1 = (1 - m1) * c / a, t2 = (m1 - mf) * c / a;  // burn durations (1/mu linear)
+  const double at = 0.5 * (imp.r_dep + imp.r_arr);
+  const double et = std::abs(imp.r_arr - imp.r_dep) / (imp.r_arr + imp.r_dep);
+  const double kt = std::sqrt(2 * imp.r_dep * imp.r_arr / (imp.r_dep + imp.r_arr));
+  const double pi = 3.141592653589793;
+  const double f_dep = imp.raising ? 0.0 : pi;
+  Eigen::Vector3d lam = hohmann_primer(et, kt, f_dep);  // (lambda_r, lambda_u_r, lambda_u_theta)
+  if (!imp.raising) lam = -lam;
+  lam *= (mf / c) / lam.tail<2>().norm();
+  const double r0 = imp.r_dep, rb = imp.r_arr;
+  polar_point apse;
+  apse.x << r0, 0.0, 0.0, 1.0 / std::sqrt(r0), 1.0;
+  apse.lambda << lam(0), 0.0, lam(1), lam(2), -mf;
+  apse.H = polar_h0<double>(apse.x, apse.lambda);
+  impulsive_guess g;
+  g.departure = integrate_coast(apse, -0.5 * t1, 1e-12).point;
+  g.departure.lambda *= (mf / c) / g.departure.lambda.segment<2>(polar::u_r).norm();
+  g.departure.lambda(polar::mu) = -mf;  // H1 = 0 at departure
+  g.departure.x(polar::theta) = 0.0;  // theta is ignorable
+  g.departure.t = 0.0;
+  g.duration = 0.5 * (t1 + t2) + pi * at * std::sqrt(at);
+  g.polar_angle = pi + 0.5 * t1 / (r0 * std::sqrt(r0)) + 0.5 * t2 / (rb * std::sqrt(rb));
+  return g;
 }
 
 }  // namespace
@@ -481,8 +541,23 @@ formulation_shot shoot_fuel(const orbit_transfer_problem& problem, canonical_for
   const vec5 x0{r0, 0.0, 0.0, 1.0 / std::sqrt(r0), 1.0};
   std::vector<std::pair<std::string, vecX>> starts;
   const bool polar_ok = ps.summary.status == solve::status::optimal;
-  out.stages.push_back("the polar solver's automatic (impulsive) start is internal to orbit_transfer.cpp: "
-                       "started from the converged polar solution");
+  auto to_unknowns = [&](const polar_point& p, double duration, double angle) {
+    vecX y = f == canonical_formulation::psi_state ? psi_unknowns(p) : ol_unknowns(p, angle);
+    if (f == canonical_formulation::psi_state) {
+      y.conservativeResize(6);
+      y(5) = duration;
+    }
+    return y;
+  };
+  for (const double margin : {0.02, 0.05}) {
+    const std::string name = "the impulsive (Hohmann) start with delta-v margin " + format_number(margin) + " mapped into F";
+    try {
+      const impulsive_guess g = impulsive_start(problem, margin);
+      starts.emplace_back(name, to_unknowns(g.departure, g.duration, g.polar_angle));
+    } catch (const input_error& e) {
+      out.stages.push_back(name + ": not in F's domain (" + e.what() + ")");
+    }
+  }
   if (polar_ok) {
     // The seed's Mayer multipliers of J = -M(b) from the engine's Lagrange costate:
     // lambda = p - e_mu / mu^2 (orbit_transfer.hpp), mu(a) = 1; rotated to theta(a) = 0 (theta
@@ -493,12 +568,7 @@ formulation_shot shoot_fuel(const orbit_transfer_problem& problem, canonical_for
     p0.lambda = ps.costate0;
     p0.lambda(polar::mu) -= 1.0 / (ps.x0(polar::mu) * ps.x0(polar::mu));
     try {
-      vecX y = f == canonical_formulation::psi_state ? psi_unknowns(p0) : ol_unknowns(p0, ps.polar_angle);
-      if (f == canonical_formulation::psi_state) {
-        y.conservativeResize(6);
-        y(5) = ps.duration;
-      }
-      starts.emplace_back("the converged polar solution mapped into F", y);
+      starts.emplace_back("the converged polar solution mapped into F", to_unknowns(p0, ps.duration, ps.polar_angle));
     } catch (const input_error& e) {
       out.stages.push_back(std::string("the polar solution not mapped into F: ") + e.what());
     }

@@ -1,11 +1,13 @@
 #include "primer/thrust/problem_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
 
 #include "primer/error.hpp"
+#include "primer/thrust/formulation_shooting.hpp"
 #include "primer/thrust/max_radius.hpp"
 
 namespace primer::thrust {
@@ -96,6 +98,84 @@ std::optional<double> free_or_number(io::key_reader& keys, const io::json& doc, 
   return v;
 }
 
+// The formulations of sections 6 and 7 (thrust/formulation_shooting.hpp).
+bool canonical(const std::string& form) { return form == "psi_state" || form == "orbital_linear"; }
+canonical_formulation canonical_of(const std::string& form) {
+  return form == "psi_state" ? canonical_formulation::psi_state : canonical_formulation::orbital_linear;
+}
+
+// The quality of a shot in F (its own shooting residual and invariants) and the polar comparison;
+// the trajectory table from F's points mapped to polar. Returns min Hbar_1 over the samples.
+double add_shot(io::report& r, const formulation_shot& s, double c) {
+  r.fields["stages"] = s.stages;
+  r.fields["switch_times"] = s.switch_times;
+  const bool psi = s.formulation == canonical_formulation::psi_state;
+  io::json checks = {{"boundary_residual", s.summary.residual_norm},
+                     {"boundary_residuals", std::vector<double>(s.boundary_residuals.data(),
+                                                                s.boundary_residuals.data() + s.boundary_residuals.size())},
+                     {"max_condition_violation", s.summary.max_condition_violation},
+                     {"switching_residual", s.summary.switching_residual}};
+  if (psi) {
+    checks["hamiltonian"] = s.hamiltonian;  // H of (6.5)
+    checks["hamiltonian_drift"] = s.hamiltonian_drift;
+    checks["lambda_theta"] = s.lambda_theta;
+  } else {
+    checks["K"] = s.hamiltonian;  // (7.3): -lambda_theta
+    checks["K_drift"] = s.hamiltonian_drift;
+    checks["Lambda_t"] = s.lambda_t;  // (7.2): -H
+    checks["Lambda_t_drift"] = s.lambda_t_drift;
+  }
+  r.fields["pmp_checks"] = checks;
+  r.fields["polar_comparison"] = {{"status", solve::to_string(s.polar_status)},
+                                  {"cost", s.polar_cost},
+                                  {"difference", s.cost_difference}};
+  r.tables.push_back(trajectory([&](double t) { return polar_at(s, t); }, s.duration, c));
+  double smin = inf;
+  for (const auto& row : r.tables.back().rows) smin = std::min(smin, row[7]);
+  return smin;
+}
+
+// Bryson and Ho's maximum radius shot in psi_state or orbital_linear.
+io::report canonical_max_radius_report(const max_radius_problem& pb, const std::string& form,
+                                       const std::string& throttle, const orbit_spec& initial,
+                                       const std::string& angle) {
+  const formulation_shot s = shoot_max_radius(pb, canonical_of(form));
+  io::report r;
+  r.problem = context;
+  r.summary = s.summary;
+  r.fields = {{"criterion", "final_radius"},
+              {"objective", "maximise final_radius (the seed's Mayer cost J = -r(b))"},
+              {"formulation", form},
+              {"throttle", throttle},
+              {"a", pb.engine.a},
+              {"c", pb.engine.c},
+              {"mass_rate", pb.engine.a / pb.engine.c},
+              {"initial_orbit", {{"apocenter", initial.alpha()}, {"pericenter", initial.beta()}}},
+              {"target_orbit", "circular"},
+              {"duration", pb.tf},
+              {"polar_angle", angle},
+              {"units", units},
+              {"stages", s.stages}};
+  const bool solved = s.summary.status == solve::status::optimal;
+  r.cost = solved ? s.final_radius : std::numeric_limits<double>::quiet_NaN();
+  if (!solved) return r;
+  const double smin = add_shot(r, s, pb.engine.c);
+  r.fields["pmp_checks"]["min_Hbar_1"] = smin;
+  if (!(smin > 0.0) || !s.switch_times.empty()) {
+    r.summary.status = solve::status::not_converged;
+    r.summary.reason = "the extremal found cuts the engine off (min Hbar_1 = " + format_number(smin) +
+                       "): not the always-on maximum-radius solution";
+    r.cost = std::numeric_limits<double>::quiet_NaN();
+    return r;
+  }
+  r.fields["final_radius"] = s.final_radius;
+  r.fields["final_mass"] = s.final_mass;
+  r.fields["burns"] = io::json::array({{{"start", 0.0}, {"end", pb.tf}, {"delta_v", pb.engine.c * std::log(1.0 / s.final_mass)}}});
+  r.fields["polar_angle_travelled"] = s.polar_angle;
+  r.plots = transfer_plots(initial, 0.0, orbit_spec::circle(s.final_radius), 0.0);
+  return r;
+}
+
 // Bryson and Ho's maximum radius (thrust/max_radius.hpp).
 io::report max_radius_report(const io::json& doc, io::key_reader& keys, const std::string& form,
                              const std::string& throttle) {
@@ -125,6 +205,7 @@ io::report max_radius_report(const io::json& doc, io::key_reader& keys, const st
   keys.finish(accepted_keys);
   pb.formulation = form == "huv" ? formulation::huv : formulation::polar;
   pb.validate();
+  if (canonical(form)) return canonical_max_radius_report(pb, form, throttle, initial, angle);
 
   const max_radius_solution s = solve_max_radius(pb);
   io::report r;
@@ -175,13 +256,58 @@ io::report max_radius_report(const io::json& doc, io::key_reader& keys, const st
   return r;
 }
 
+// Minimum fuel between circles shot in psi_state or orbital_linear (shoot_fuel names the field of
+// an uncovered case).
+io::report canonical_fuel_report(const orbit_transfer_problem& pb, const std::string& form) {
+  const formulation_shot s = shoot_fuel(pb, canonical_of(form));
+  io::report r;
+  r.problem = context;
+  r.summary = s.summary;
+  const bool solved = s.summary.status == solve::status::optimal;
+  r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
+  r.fields = {{"criterion", "fuel"},
+              {"objective", "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
+              {"formulation", form},
+              {"throttle", "bang_bang"},
+              {"a", pb.engine.a},
+              {"c", pb.engine.c},
+              {"initial_orbit", {{"apocenter", pb.initial_orbit.alpha()}, {"pericenter", pb.initial_orbit.beta()}}},
+              {"target_orbit", {{"apocenter", pb.target_orbit.alpha()}, {"pericenter", pb.target_orbit.beta()}}},
+              {"duration_given", false},
+              {"polar_angle_given", false},
+              {"units", units},
+              {"stages", s.stages}};
+  if (!solved) return r;
+  add_shot(r, s, pb.engine.c);
+  r.fields["final_mass"] = s.final_mass;
+  r.fields["delta_v"] = pb.engine.c * std::log(1.0 / s.final_mass);
+  r.fields["final_radius"] = s.final_radius;
+  r.fields["duration"] = s.duration;
+  r.fields["polar_angle"] = s.polar_angle;
+  // Burns between the switches (the first starts at departure, the last ends at arrival).
+  std::vector<double> edges{0.0};
+  edges.insert(edges.end(), s.switch_times.begin(), s.switch_times.end());
+  edges.push_back(s.duration);
+  io::json burns = io::json::array();
+  for (std::size_t k = 0; k + 1 < edges.size(); k += 2) {
+    const double m0 = polar_at(s, edges[k]).x(polar::mu), m1 = polar_at(s, edges[k + 1]).x(polar::mu);
+    burns.push_back({{"start", edges[k]}, {"end", edges[k + 1]}, {"delta_v", pb.engine.c * std::log(m1 / m0)}});
+  }
+  r.fields["burns"] = burns;
+  r.plots = transfer_plots(pb.initial_orbit, 0.0, pb.target_orbit, 0.0);
+  return r;
+}
+
 // Minimum fuel or minimum energy between two coplanar orbits (thrust/orbit_transfer.hpp).
 io::report transfer_report(const io::json& doc, io::key_reader& keys, const std::string& criterion,
                            const std::string& form, const std::string& throttle) {
   const bool energy = criterion == "energy";
-  if (form != "polar")
-    throw_input_error(context, "formulation", "'polar' for criterion " + criterion + " (the orbit-transfer solver "
-                      "shoots in the polar coordinates of section 3)", "'" + form + "'");
+  if (energy && form != "polar")
+    throw_input_error(context, "formulation", "'polar' for criterion energy (the orbit-transfer solver shoots in "
+                      "the polar coordinates of section 3; psi_state and orbital_linear cover fuel and final_radius)",
+                      "'" + form + "'");
+  if (!energy && form != "polar" && !canonical(form))
+    throw_input_error(context, "formulation", "'polar', 'psi_state' or 'orbital_linear' for criterion fuel", "'" + form + "'");
   if (throttle != "bang_bang")
     throw_input_error(context, "throttle",
                       energy ? "'bang_bang' (the default) for criterion energy (the throttle is the maximiser "
@@ -217,6 +343,7 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
   pb.polar_angle = free_or_number(keys, doc, "polar_angle", 1e4);
   keys.finish(accepted_keys);
   pb.validate();
+  if (canonical(form)) return canonical_fuel_report(pb, form);
 
   const orbit_transfer_solution s = solve_orbit_transfer(pb);
   io::report r;
@@ -322,7 +449,7 @@ io::report solve_file(const io::json& doc) {
   io::key_reader keys(doc, context);
   keys.ignore("problem");
   const std::string criterion = keys.choice("criterion", {"fuel", "energy", "final_radius"});
-  const std::string form = keys.choice("formulation", {"polar", "huv"}, "polar");
+  const std::string form = keys.choice("formulation", {"polar", "huv", "psi_state", "orbital_linear"}, "polar");
   const std::string throttle = keys.choice("throttle", {"bang_bang", "always_on"}, "bang_bang");
   return criterion == "final_radius" ? max_radius_report(doc, keys, form, throttle)
                                      : transfer_report(doc, keys, criterion, form, throttle);

@@ -38,6 +38,14 @@ const formulation_shot& fuel(canonical_formulation f) {
   return f == canonical_formulation::psi_state ? psi : ol;
 }
 
+// The shot converged from the automatic start (the polar solver's, mapped into F), not from the
+// converged polar solution.
+bool from_automatic_start(const formulation_shot& s) {
+  for (const auto& st : s.stages)
+    if (st.find("converged polar solution") != std::string::npos) return false;
+  return !s.stages.empty();
+}
+
 class Formulation : public ::testing::TestWithParam<canonical_formulation> {};
 
 TEST_P(Formulation, BrysonHoPublishedFinalRadius) {
@@ -54,6 +62,7 @@ TEST_P(Formulation, BrysonHoPublishedFinalRadius) {
   EXPECT_TRUE(near(s.final_mass, 1 - 0.0749 * 3.32, 1e-9));
   EXPECT_TRUE(near(s.duration, 3.32, 1e-10));
   EXPECT_TRUE(s.switch_times.empty());
+  EXPECT_TRUE(from_automatic_start(s));
   // F's own invariants: H (psi_state) or K and Lambda_t (orbital_linear) constant.
   EXPECT_LE(s.hamiltonian_drift, 1e-10);
   EXPECT_LE(s.lambda_t_drift, 1e-10);
@@ -84,13 +93,15 @@ TEST_P(Formulation, BrysonHoEndPointMeetsThePolarConditions) {
 
 // Minimum fuel between the circles 1 and 1.5 (a = 0.1, c = 1): the propellant agrees with the
 // polar solver's, the switches (two burns and a coast) are found by F's own switching function,
-// and the cost is above the impulsive (Hohmann) bound, computed here by vis-viva.
+// the cost is above the impulsive (Hohmann) bound, computed here by vis-viva, and the shot started
+// from the impulsive start, not from the polar solution.
 TEST_P(Formulation, FuelBetweenCirclesAgreesWithPolar) {
   const auto& s = fuel(GetParam());
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
   EXPECT_LE(s.summary.residual_norm, 1e-10);
   ASSERT_EQ(s.polar_status, solve::status::optimal);
   EXPECT_LE(std::abs(s.cost - s.polar_cost), 1e-9) << s.cost - s.polar_cost;
+  EXPECT_TRUE(from_automatic_start(s));
   ASSERT_EQ(s.switch_times.size(), 2u);  // cutoff and relight
   EXPECT_LE(s.summary.switching_residual, 1e-9);
   const double r1 = 1.0, r2 = 1.5, at = (r1 + r2) / 2;

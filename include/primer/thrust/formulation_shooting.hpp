@@ -6,9 +6,9 @@
 //
 // One mechanism for every case (formulation_shooting.cpp): a "case" gives the initial point of F
 // as a function of the unknowns y, the end of the independent variable, the residual of the
-// end conditions and the invariants to watch; the shooting is Powell's hybrid method
-// (solve/nonlinear.hpp) on F's residual with a central-difference Jacobian of F's propagation,
-// the evidence a propagation at rtol 1e-13 whose every step point is checked.
+// end conditions and the invariants to watch; the shooting (below) works on F's residual with a
+// central-difference Jacobian of F's propagation, the evidence is a propagation at rtol 1e-13
+// whose every step point is checked.
 //
 // psi_state (thrust/psi_state.hpp, eqs. 6.1-6.8): state (r, theta, u_lambda, psi, mu), multipliers
 // (lambda_r, lambda_theta, lambda, lambda_psi, lambda_mu), Hamiltonian H = H0 + a xi mu H1
@@ -40,13 +40,21 @@
 //     in the polar solver) in place of Lambda_t = 0, which then holds (K(a) = Lambda_t / (z
 //     u_theta^2) on the circle) and is reported as a check.
 //
-// Initial guesses (never a user's): first the polar solver's own automatic start mapped into F
-// (Bryson-Ho: the adjoint along the uncontrolled circle from lambda(t_f) = e_r, that is the polar
-// engine's p(t_f) = 0 with lambda = p + e_r, and theta(b) = t_f / r0^{3/2}); if Newton from it fails,
-// the converged polar solution mapped into F (to_psi_state / to_orbital_linear at departure, and its
-// duration and polar angle). Fuel: the polar solver's automatic (impulsive) start is internal to
-// orbit_transfer.cpp, so the fuel shots start from the converged polar solution mapped into F
-// (named in `stages`).
+// Initial guesses (never a user's): first the polar solver's own automatic start mapped into F,
+// then, if the shooting from it fails, the converged polar solution mapped into F (to_psi_state /
+// to_orbital_linear at departure, with its duration and polar angle); `stages` says which.
+//   Bryson-Ho: the adjoint along the uncontrolled circle from lambda(t_f) = e_r (the polar
+//   engine's p(t_f) = 0 with lambda = p + e_r), by the closed-form coast; orbital_linear's
+//   theta(b) is where t reaches t_f on F's own flow from those multipliers.
+//   Fuel: the impulsive (Hohmann) start of orbit_transfer.hpp, written again here for circles
+//   (that function is internal to orbit_transfer.cpp): the primer of eq. (7.28) at the departure
+//   apse, H1 = 0 there, carried back by half the first burn, delta-v margins 0.02 then 0.05.
+// The shooting: Powell's hybrid method at rtol 1e-10 to |F| <= 1e-7 (where it stops on an iterate
+// it cannot propagate, a damped Newton iteration), then damped Newton at rtol 1e-13 to 1e-11,
+// accepted at 1e-10.
+// Fuel, duration and angle free: a coast on the target circle after the last burn changes none
+// of the end conditions, so the roots form a family; the member reported arrives at the end of
+// the last burn (the polar solver's), the end moved back to the last cutoff.
 //
 // Covered: criterion final_radius (any a, c, t_f, r0 the polar solver solves with full thrust) and
 // criterion fuel between two circles with departure point, duration and polar angle free (any
