@@ -1,5 +1,5 @@
 if(TARGET primer_cli)
-  foreach(t cli cli_orbits)
+  foreach(t cli cli_orbits cli_formulations)
     primer_add_test(${t} test_${t}.cpp)
     target_compile_definitions(test_${t} PRIVATE PRIMER_CLI="$<TARGET_FILE:primer_cli>")
     add_dependencies(test_${t} primer_cli)
