@@ -315,6 +315,7 @@ void shoot(const Case& c, const std::vector<std::pair<std::string, vecX>>& start
     solve::nonlinear_options coarse;
     coarse.tolerance = 1e-7;
     coarse.max_iterations = 60;
+    coarse.step_bound = 1.0;  // the default 10 steps psi_state's start out of lambda > 0 (measured)
     const auto pw = solve::solve_nonlinear(
         [&c](const vecX& yy, vecX& F, Eigen::MatrixXd* J) {
           return residual(c, yy, 1e-10, F) && (!J || jacobian(c, yy, 1e-10, static_cast<int>(F.size()), *J));
