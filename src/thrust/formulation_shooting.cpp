@@ -195,11 +195,15 @@ vecX ol_unknowns(const polar_point& p, double theta_b) {
 
 // ---- the shooting, one mechanism for every case ----------------------------------------------
 
-ode::hybrid_options propagation(double rtol, bool keep) {
+// Steps at most `fraction` of the span: a burn or a coast shorter than a step would be missed
+// (the guards are looked at step ends). Bryson-Ho 1/32 (as the polar solver's evidence: no switch
+// is expected and one found is reported), fuel 1/512 (the a = 1 transfer's second burn spans 1/60
+// of the transfer angle).
+ode::hybrid_options propagation(double rtol, bool keep, double fraction) {
   ode::hybrid_options o;
   o.ode.rtol = o.ode.atol = rtol;
   o.max_switches = 50;
-  o.max_step_fraction = 1.0 / 32;  // a coast shorter than a step would be missed
+  o.max_step_fraction = fraction;
   o.keep_trajectory = keep;
   return o;
 }
@@ -207,7 +211,8 @@ ode::hybrid_options propagation(double rtol, bool keep) {
 template <class Case>
 bool propagate(const Case& c, const vecX& y, double rtol, bool keep, vec10& z0, ode::hybrid_outcome<10>& out) {
   if (!c.initial(y, z0)) return false;
-  out = ode::propagate(c.system, c.initial_mode(z0), 0.0, z0, c.end(y), propagation(rtol, keep));
+  out = ode::propagate(c.system, c.initial_mode(z0), 0.0, z0, c.end(y),
+                       propagation(rtol, keep, c.fuel ? 1.0 / 128 : 1.0 / 32));
   return out.status == ode::status::completed && out.x.allFinite();
 }
 
@@ -561,15 +566,23 @@ formulation_shot shoot_fuel(const orbit_transfer_problem& problem, canonical_for
   }
   if (polar_ok) {
     // The seed's Mayer multipliers of J = -M(b) from the engine's Lagrange costate:
-    // lambda = p - e_mu / mu^2 (orbit_transfer.hpp), mu(a) = 1; rotated to theta(a) = 0 (theta
-    // is ignorable).
+    // lambda = p - e_mu / mu^2 (orbit_transfer.hpp); rotated to theta(a) = 0 (theta is
+    // ignorable).
+    // When the polar solution starts with a coast on the departure circle (a member of the
+    // departure-coast family, orbit_transfer.hpp), F's departure is its first relight, the rest
+    // shifted in t and theta (both ignorable).
+    const double ts = ps.burns.empty() ? 0.0 : ps.burns.front().start;
+    const Eigen::Matrix<double, 10, 1> zs = ps.extremal.flow.state(ts);
     polar_point p0;
-    p0.x = ps.x0;
+    p0.x = zs.head<5>();
+    p0.lambda = zs.tail<5>();
+    p0.lambda(polar::mu) -= 1.0 / (p0.x(polar::mu) * p0.x(polar::mu));
+    const double angle = ps.polar_angle - (p0.x(polar::theta) - ps.x0(polar::theta));
     p0.x(polar::theta) = 0.0;
-    p0.lambda = ps.costate0;
-    p0.lambda(polar::mu) -= 1.0 / (ps.x0(polar::mu) * ps.x0(polar::mu));
     try {
-      starts.emplace_back("the converged polar solution mapped into F", to_unknowns(p0, ps.duration, ps.polar_angle));
+      starts.emplace_back("the converged polar solution mapped into F" +
+                              (ts > 0.0 ? " from its first relight (t = " + format_number(ts) + ")" : std::string()),
+                          to_unknowns(p0, ps.duration - ts, angle));
     } catch (const input_error& e) {
       out.stages.push_back(std::string("the polar solution not mapped into F: ") + e.what());
     }
