@@ -56,11 +56,14 @@
 // of the end conditions, so the roots form a family; the member reported arrives at the end of
 // the last burn (the polar solver's), the end moved back to the last cutoff.
 //
-// Covered: criterion final_radius (any a, c, t_f, r0 the polar solver solves with full thrust) and
-// criterion fuel between two circles with departure point, duration and polar angle free (any
-// number of burns: the switches are found by the guards), in both formulations. Not covered (an
-// input_error naming the field): energy; fuel with a fixed duration, polar angle, departure state
-// or non-circular orbits.
+// Covered: criterion final_radius (any a, c, t_f, r0 the polar solver solves with full thrust;
+// measured t_f = 1 ... 8, a = 0.02 ... 0.5, within 7e-12 of polar) and criterion fuel between two
+// circles with departure point, duration and polar angle free (the switches found by the guards;
+// measured 1 -> 0.7, 1.5, 2, 3 with a = 0.03 ... 0.1, c = 0.3 ... 3, within 5e-11 of polar; a = 1
+// ends not_converged: the refinement stalls at |F| ~ 1e-9), in both formulations. Propagation
+// steps at most 1/32 of the span (Bryson-Ho) or 1/128 (fuel: a shorter burn between two step ends
+// would be missed). Not covered (an input_error naming the field): energy; fuel with a fixed
+// duration, polar angle, departure state or non-circular orbits.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
