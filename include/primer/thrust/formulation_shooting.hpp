@@ -42,7 +42,8 @@
 //
 // Initial guesses (never a user's): first the polar solver's own automatic start mapped into F,
 // then, if the shooting from it fails, the converged polar solution mapped into F (to_psi_state /
-// to_orbital_linear at departure, with its duration and polar angle); `stages` says which.
+// to_orbital_linear at departure, with its duration and polar angle; for fuel from its first
+// relight when it begins with a coast on the departure circle); `stages` says which.
 //   Bryson-Ho: the adjoint along the uncontrolled circle from lambda(t_f) = e_r (the polar
 //   engine's p(t_f) = 0 with lambda = p + e_r), by the closed-form coast; orbital_linear's
 //   theta(b) is where t reaches t_f on F's own flow from those multipliers.
@@ -56,8 +57,9 @@
 // of the end conditions, so the roots form a family; the member reported arrives at the end of
 // the last burn (the polar solver's), the end moved back to the last cutoff.
 //
-// Covered: criterion final_radius (any a, c, t_f, r0 the polar solver solves with full thrust;
-// measured t_f = 1 ... 8, a = 0.02 ... 0.5, within 7e-12 of polar) and criterion fuel between two
+// Covered: criterion final_radius with full thrust throughout (measured t_f = 1 ... 8,
+// a = 0.02 ... 0.5, within 7e-12 of polar; an extremal with a coast is reported not_converged by
+// the CLI) and criterion fuel between two
 // circles with departure point, duration and polar angle free (the switches found by the guards;
 // measured 1 -> 0.7, 1.5, 2, 3 with a = 0.03 ... 0.1, c = 0.3 ... 3, within 5e-11 of polar; a = 1
 // ends not_converged: the refinement stalls at |F| ~ 1e-9), in both formulations. Propagation
