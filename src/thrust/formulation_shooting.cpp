@@ -195,10 +195,11 @@ vecX ol_unknowns(const polar_point& p, double theta_b) {
 
 // ---- the shooting, one mechanism for every case ----------------------------------------------
 
-// Steps at most `fraction` of the span: a burn or a coast shorter than a step would be missed
-// (the guards are looked at step ends). Bryson-Ho 1/32 (as the polar solver's evidence: no switch
-// is expected and one found is reported), fuel 1/512 (the a = 1 transfer's second burn spans 1/60
-// of the transfer angle).
+// Steps at most `fraction` of the span (0: free): a burn or a coast shorter than a step would be
+// missed (the guards are looked at step ends). Bryson-Ho: free in the Newton stage at rtol 1e-10
+// (no switch is expected; about 15 steps instead of 32 or more), 1/32 at 1e-13 and in the evidence,
+// as the polar solver's, where a coast would show and is reported; fuel 1/128 throughout (a = 1:
+// the second burn spans 1/80 of the transfer angle).
 ode::hybrid_options propagation(double rtol, bool keep, double fraction) {
   ode::hybrid_options o;
   o.ode.rtol = o.ode.atol = rtol;
@@ -212,7 +213,7 @@ template <class Case>
 bool propagate(const Case& c, const vecX& y, double rtol, bool keep, vec10& z0, ode::hybrid_outcome<10>& out) {
   if (!c.initial(y, z0)) return false;
   out = ode::propagate(c.system, c.initial_mode(z0), 0.0, z0, c.end(y),
-                       propagation(rtol, keep, c.fuel ? 1.0 / 128 : 1.0 / 32));
+                       propagation(rtol, keep, c.fuel ? 1.0 / 128 : (rtol >= 1e-10 ? 0.0 : 1.0 / 32)));
   return out.status == ode::status::completed && out.x.allFinite();
 }
 

@@ -63,8 +63,8 @@
 // circles with departure point, duration and polar angle free (the switches found by the guards;
 // measured 1 -> 0.7, 1.5, 2, 3 with a = 0.03 ... 0.1, c = 0.3 ... 3, within 5e-11 of polar; a = 1
 // ends not_converged: the refinement stalls at |F| ~ 1e-9), in both formulations. Propagation
-// steps at most 1/32 of the span (Bryson-Ho) or 1/128 (fuel: a shorter burn between two step ends
-// would be missed). Not covered (an input_error naming the field): energy; fuel with a fixed
+// steps at most 1/32 of the span (Bryson-Ho at rtol 1e-13 and in the evidence; free at 1e-10) or
+// 1/128 (fuel: a shorter burn between two step ends would be missed). Not covered (an input_error naming the field): energy; fuel with a fixed
 // duration, polar angle, departure state or non-circular orbits.
 #include <Eigen/Core>
 #include <string>
