@@ -313,9 +313,20 @@ class transfer_shooting {
       F.setConstant(m_L.size, 1e6);
       return true;
     }
-    const z_type zb = out.x;
+    Eigen::MatrixXd dzb;
+    if (J) {
+      dzb = out.stm * dz0;
+      if (m_L.time_free) dzb.col(m_L.i_tf) += out.xdot;
+    }
+    return boundary(za, out.x, out.final_mode, dz0, dzb, F, J);
+  }
+
+  // The shooting equations at (z(a), z(b)) and, when J is given, their Jacobian from the
+  // derivatives dza, dzb of z(a), z(b) in the unknowns (any number of columns).
+  bool boundary(const z_type& za, const z_type& zb, int final_mode, const Eigen::MatrixXd& dza,
+                const Eigen::MatrixXd& dzb, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
     if (!J) {
-      F = equations<double>(za, zb, out.final_mode);
+      F = equations<double>(za, zb, final_mode);
       return F.allFinite();
     }
     using ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 20, 1>>;
@@ -324,7 +335,7 @@ class transfer_shooting {
       za_ad(i) = ad(za(i), 20, i);
       zb_ad(i) = ad(zb(i), 20, 10 + i);
     }
-    const auto Fa = equations<ad>(za_ad, zb_ad, out.final_mode);
+    const auto Fa = equations<ad>(za_ad, zb_ad, final_mode);
     F.resize(m_L.size);
     Eigen::MatrixXd dFa(m_L.size, 10), dFb(m_L.size, 10);
     for (int i = 0; i < m_L.size; ++i) {
@@ -335,9 +346,7 @@ class transfer_shooting {
       dFa.row(i) = g.head<10>().transpose();
       dFb.row(i) = g.tail<10>().transpose();
     }
-    Eigen::MatrixXd dzb = out.stm * dz0;
-    if (m_L.time_free) dzb.col(m_L.i_tf) += out.xdot;
-    *J = dFa * dz0 + dFb * dzb;
+    *J = dFa * dza + dFb * dzb;
     return F.allFinite() && J->allFinite();
   }
 
@@ -359,6 +368,186 @@ class transfer_shooting {
   system m_sys;
   coast_jumping<system> m_flow;  // m_sys with its coasts in closed form (when the problem asks)
   ode::hybrid_options m_prop;
+};
+
+// The arcs of an extremal: the mode (throttle law piece) of each and the switch times between.
+struct schedule {
+  std::vector<int> modes;     // one per arc
+  std::vector<double> times;  // modes.size() - 1 increasing switch times
+};
+
+// The arcs of the event-located propagation of y. Arcs shorter than 1e-9 tf (a relight grazing
+// the departure, where sigma(a) = l1 is met to rounding) are merged into their neighbours, and with
+// the duration free a final coast is left out: it runs along the target orbit, where the transfer
+// has ended (the extremals ending anywhere on it are equivalent).
+schedule schedule_of(const transfer_shooting& sh, const Eigen::VectorXd& y) {
+  const z_type za = sh.z0(y);
+  const double t_f = sh.tf(y);
+  const int mode0 = sh.sys().mode_at(0.0, za);
+  const auto pr = ode::propagate(sh.sys(), mode0, 0.0, za, t_f, sh.propagation());
+  schedule s;
+  s.modes.push_back(mode0);
+  for (const auto& sw : pr.switches) {
+    const double start = s.times.empty() ? 0.0 : s.times.back();
+    if (sw.t - start <= 1e-9 * t_f) {
+      // The arc that just ended is too short: drop it with the switch that opened it.
+      if (s.times.empty()) {
+        s.modes.back() = sw.to;
+      } else {
+        s.times.pop_back();
+        s.modes.pop_back();
+      }
+      continue;
+    }
+    s.times.push_back(sw.t);
+    s.modes.push_back(sw.to);
+  }
+  while (!s.times.empty() && t_f - s.times.back() <= 1e-9 * t_f) {
+    s.times.pop_back();
+    s.modes.pop_back();
+  }
+  if (sh.shape().time_free && s.modes.back() == 0 && !s.times.empty()) {
+    s.times.pop_back();
+    s.modes.pop_back();
+  }
+  return s;
+}
+
+// The same shooting problem with the mode sequence held and the switch times as unknowns beside
+// the costate (and the duration), with the switching conditions sigma(t_k) = the law's threshold
+// as equations: the arcs are integrated in their mode (no event location). Event-located, the
+// burn lengths come from where sigma crosses its threshold, and at high thrust sigma grazes it: a
+// burn of length w ~ 1/a has sigma within ~w^2 of the threshold and crossing rates ~w, so the
+// terminal miss moves by ~a / rate per unit of sigma, 1e7 per unit of p_u_theta(a) at a = 1
+// between the circles 1 and 1.5 (measured), and the residual's rounding floor (one ulp of the
+// costate) is ~1e-9 at a = 1, rising like a^2. Here the burn lengths are unknowns on which the
+// terminal conditions depend with gain ~a, and sigma(t_k) with the costate at O(1 .. 1e3): the
+// floor is ~1e-13. The structure itself is the one the events found (schedule_of); the solution
+// is checked against it (the maximum condition along the whole extremal, the evidence).
+class scheduled_shooting {
+ public:
+  scheduled_shooting(const transfer_shooting& base, std::vector<int> modes)
+      : m_base(base), m_modes(std::move(modes)), m_n(base.shape().size), m_s(static_cast<int>(m_modes.size()) - 1) {}
+
+  [[nodiscard]] int size() const { return m_n + m_s; }
+  [[nodiscard]] const transfer_shooting& base() const { return m_base; }
+  [[nodiscard]] const std::vector<int>& modes() const { return m_modes; }
+  [[nodiscard]] Eigen::VectorXd join(const Eigen::VectorXd& y, const std::vector<double>& times) const {
+    Eigen::VectorXd v(size());
+    v.head(m_n) = y.head(m_n);
+    for (int k = 0; k < m_s; ++k) v(m_n + k) = times[k];
+    return v;
+  }
+  [[nodiscard]] schedule schedule_at(const Eigen::VectorXd& v) const {
+    schedule s{m_modes, {}};
+    for (int k = 0; k < m_s; ++k) s.times.push_back(v(m_n + k));
+    return s;
+  }
+
+  bool residual(const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
+    if (!v.allFinite()) return false;
+    const Eigen::VectorXd y = v.head(m_n);
+    const double t_f = m_base.tf(y);
+    // A trial step that reorders the switches (or puts one outside (0, tf)) or whose propagation
+    // fails is rejected by a large residual, as in transfer_shooting::residual.
+    auto reject = [&] {
+      if (J) return false;
+      F.setConstant(size(), 1e6);
+      return true;
+    };
+    double prev = 0.0;
+    for (int k = 0; k <= m_s; ++k) {
+      const double tk = k < m_s ? v(m_n + k) : t_f;
+      if (!(tk > prev)) return reject();
+      prev = tk;
+    }
+    Eigen::Matrix<double, 10, Eigen::Dynamic> dz0;
+    const z_type za = m_base.z0(y, &dz0);
+    if (!(za(polar::r) > 0)) return reject();
+    const int N = size();
+    Eigen::MatrixXd dza = Eigen::MatrixXd::Zero(10, N), D;
+    dza.leftCols(m_n) = dz0;
+    if (J) D = dza;
+    ode::options o = m_base.propagation().ode;
+    o.max_step = std::min(o.max_step, m_base.propagation().max_step_fraction * t_f);
+    const system& sys = m_base.sys();
+    Eigen::VectorXd G(m_s);
+    Eigen::MatrixXd dG(m_s, N);
+    z_type z = za;
+    double t = 0.0;
+    for (int k = 0; k <= m_s; ++k) {
+      const int mode = m_modes[k];
+      const double t1 = k < m_s ? v(m_n + k) : t_f;
+      auto f = [&sys, mode](const auto& tt, const auto& zz) { return sys.rhs(mode, tt, zz); };
+      if (J) {
+        if (k > 0) D.col(m_n + k - 1) -= f(t, z);  // d/dt_k of the flow from t_k
+        const auto out = ode::integrate_with_stm<10>(f, t, z, t1, o);
+        if (out.status != ode::status::completed) return reject();
+        D = out.stm * D;
+        z = out.x;
+      } else {
+        auto rhs = [&f](double tt, const z_type& zz, z_type& dz) { dz = f(tt, zz); };
+        const auto out = ode::integrate<10>(rhs, t, z, t1, o);
+        if (out.status != ode::status::completed) return reject();
+        z = out.x;
+      }
+      t = t1;
+      if (k < m_s) {
+        if (J) D.col(m_n + k) += f(t, z);
+        // The guard of the piece the switch leaves: its upper end when the next mode is the
+        // piece above, its lower end otherwise (pmp::extremal_system::guard).
+        const int j = m_modes[k + 1] > mode ? 1 : 0;
+        using ad = Eigen::AutoDiffScalar<Eigen::Matrix<double, 10, 1>>;
+        Eigen::Matrix<ad, 10, 1> zk;
+        for (int i = 0; i < 10; ++i) zk(i) = ad(z(i), 10, i);
+        const ad g = sys.guard(mode, j, ad(t), zk);
+        G(k) = g.value();
+        if (J) dG.row(k) = g.derivatives().transpose() * D;
+      } else if (J && m_base.shape().time_free) {
+        D.col(m_base.shape().i_tf) += f(t, z);
+      }
+    }
+    Eigen::VectorXd Fb;
+    Eigen::MatrixXd Jb;
+    if (!m_base.boundary(za, z, m_modes.back(), dza, D, Fb, J ? &Jb : nullptr)) return false;
+    F.resize(N);
+    F << Fb, G;
+    if (J) {
+      J->resize(N, N);
+      *J << Jb, dG;
+    }
+    return F.allFinite();
+  }
+
+  [[nodiscard]] solve::nonlinear_result solve(const Eigen::VectorXd& v0, const solve::nonlinear_options& o) const {
+    return solve::solve_nonlinear(
+        [this](const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd* J) { return residual(v, F, J); }, v0,
+        o);
+  }
+
+ private:
+  const transfer_shooting& m_base;
+  std::vector<int> m_modes;
+  int m_n, m_s;
+};
+
+// The extremal system with its switches at the times of a schedule instead of at the events of
+// the switching function (for the evidence of a scheduled solution: the arcs as solved, the
+// maximum condition then checked along them against the switching function).
+class scheduled_system : public system {
+ public:
+  scheduled_system(const system& sys, schedule s) : system(sys), m_s(std::move(s)) {}
+  [[nodiscard]] int mode_at(double, const z_type&) const { return m_s.modes.front(); }
+  [[nodiscard]] int guard_count(int) const { return static_cast<int>(m_s.times.size()); }
+  // Switch j falls through zero at its time, in the mode it leaves (elsewhere a constant).
+  template <class S>
+  S guard(int mode, int j, const S& t, const Eigen::Matrix<S, 10, 1>&) const {
+    return mode == m_s.modes[j] ? S(m_s.times[j] - t) : S(1.0);
+  }
+  [[nodiscard]] int next_mode(int, int j) const { return m_s.modes[j + 1]; }
+
+ private:
+  schedule m_s;
 };
 
 // The start from the impulsive transfer at thrust a: y and a summary of it.
@@ -417,10 +606,12 @@ double start_thrust(const orbit_transfer_problem& pb) {
 struct counted_solver {
   solve::summary& sum;
   solve::nonlinear_options nl;
-  solve::nonlinear_result operator()(const transfer_shooting& sh, const Eigen::VectorXd& y) const {
+  template <class Shooting>
+  solve::nonlinear_result operator()(const Shooting& sh, const Eigen::VectorXd& y) const {
     return (*this)(sh, y, nl);
   }
-  solve::nonlinear_result operator()(const transfer_shooting& sh, const Eigen::VectorXd& y,
+  template <class Shooting>
+  solve::nonlinear_result operator()(const Shooting& sh, const Eigen::VectorXd& y,
                                      const solve::nonlinear_options& o) const {
     const auto r = sh.solve(y, o);
     sum.iterations += r.iterations;
@@ -431,6 +622,58 @@ struct counted_solver {
 
 bool accepted(const solve::nonlinear_result& r) {
   return r.status == solve::nonlinear_status::converged || r.residual_norm <= 1e-10;
+}
+
+// Continuation in the thrust a on the scheduled shooting, the free problem pb (duration and angle
+// free) from its solution y at a_from with the schedule s0 to a_to. Members geometric in a; each
+// predicted from the last two linearly in 1/a (the burn lengths, and the shifts of the costate and
+// of the switch times from their impulsive limits, go like 1/a: the secant in 1/a is exact to
+// first order in 1/a, where one in a or ln a is not, and sigma must be predicted to ~1/a^2 at
+// the burns); the ratio squared after an easy member (at most 4 iterations, up to 4), its square
+// root after a failure (down to 1.001).
+struct thrust_path {
+  bool ok = false;
+  Eigen::VectorXd y;  // the unknowns of transfer_shooting at the last member
+  schedule sched;     // its switch times
+  int steps = 0;
+  double a_reached = 0.0;
+};
+thrust_path continue_in_thrust(const orbit_transfer_problem& pb, weights w, double a_from, const Eigen::VectorXd& y,
+                               const schedule& s0, double a_to, const counted_solver& solver) {
+  thrust_path out;
+  const double up = a_to > a_from ? 1.0 : -1.0;
+  double a_cur = a_from, a_prev = a_from, ratio = 1.5;
+  const int n_y = layout_of(pb).size;
+  Eigen::VectorXd v = scheduled_shooting(transfer_shooting(pb, a_from, w, 0.0, 0.0), s0.modes).join(y, s0.times);
+  Eigen::VectorXd v_prev = v;
+  bool have_prev = false;
+  for (int attempt = 0; attempt < 40 && a_cur != a_to; ++attempt) {
+    double a_next = a_cur * std::pow(ratio, up);
+    if (up * (a_next - a_to) >= 0.0) a_next = a_to;
+    Eigen::VectorXd guess = v;
+    if (have_prev) guess += (v - v_prev) * ((1 / a_next - 1 / a_cur) / (1 / a_cur - 1 / a_prev));
+    const transfer_shooting base(pb, a_next, w, 0.0, 0.0);
+    const scheduled_shooting sh(base, s0.modes);
+    auto r = solver(sh, guess);
+    if (!accepted(r) && have_prev) r = solver(sh, v);
+    if (accepted(r)) {
+      v_prev = v;
+      a_prev = a_cur;
+      v = r.y;
+      a_cur = a_next;
+      have_prev = true;
+      ++out.steps;
+      if (r.iterations <= 4) ratio = std::min(ratio * ratio, 4.0);
+    } else {
+      ratio = std::sqrt(ratio);
+      if (ratio < 1.001) break;
+    }
+  }
+  out.ok = a_cur == a_to;
+  out.a_reached = a_cur;
+  out.y = v.head(n_y);
+  out.sched = {s0.modes, std::vector<double>(v.data() + n_y, v.data() + v.size())};
+  return out;
 }
 
 // A start path's outcome: the unknowns y (in the layout of the problem it was asked for), the
@@ -646,6 +889,8 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   Eigen::VectorXd y;
   solve::nonlinear_result r;
   r.residual_norm = std::numeric_limits<double>::infinity();  // nothing solved yet
+  // Set when stage 1 ends on the scheduled shooting (the thrust continuation): the arcs solved.
+  std::optional<schedule> sched;
   std::string method = energy ? "indirect shooting after the target continuation (energy start)"
                               : "indirect shooting from the impulsive two-burn start";
   const impulsive_transfer imp = apse_to_apse(departure_orbit(free_pb), free_pb.target_orbit);
@@ -691,22 +936,21 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
         if (ok(r0)) break;
       }
       if (ok(r0)) {
-        solve::continuation_options co;
-        co.max_steps = 40;
-        const auto cp = solve::continue_path(
-            [&](double lambda, const Eigen::VectorXd& guess) {
-              return count(transfer_shooting(free_pb, a0 * std::pow(a / a0, lambda), w, 0.0, 0.0), guess);
-            },
-            0.0, 1.0, r0.y, co);
-        sum.continuation_steps += cp.steps;
-        if (cp.success) {
-          r = cp.last;
-          r.y = cp.y;
-          out.stages.push_back("impulsive start at a = " + format_number(a0) + ", thrust homotopy to a = " +
-                               format_number(a) + ": " + std::to_string(cp.steps) + " steps");
+        const transfer_shooting sh0(free_pb, a0, w, 0.0, 0.0);
+        const schedule s0 = schedule_of(sh0, r0.y);
+        const thrust_path tp = continue_in_thrust(free_pb, w, a0, r0.y, s0, a, count);
+        sum.continuation_steps += tp.steps;
+        if (tp.ok) {
+          r = {};
+          r.status = solve::nonlinear_status::converged;
+          r.y = tp.y;
+          sched = tp.sched;
+          out.stages.push_back("impulsive start at a = " + format_number(a0) + " (" + std::to_string(s0.modes.size()) +
+                               " arcs), thrust continuation with the switch times as unknowns to a = " +
+                               format_number(a) + ": " + std::to_string(tp.steps) + " steps");
         } else {
-          failures = "thrust homotopy from a = " + format_number(a0) + " stopped at a = " +
-                     format_number(a0 * std::pow(a / a0, cp.lambda));
+          failures = "thrust continuation from a = " + format_number(a0) + " stopped at a = " +
+                     format_number(tp.a_reached);
         }
       } else {
         failures = "the impulsive start did not converge at a = " + format_number(a) + " nor at a = " +
@@ -732,7 +976,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     // With the duration free, a final coast lies on the target orbit (energy and angular momentum
     // are constant on it, as are p_mu and H0): the extremals ending anywhere along it are
     // equivalent, and the solve may stop on one of them. The transfer ends at the last cutoff.
-    if (Lf.time_free) {
+    if (Lf.time_free && !sched) {
       const transfer_shooting sh(free_pb, a, w, 0.0, 0.0);
       const z_type za = sh.z0(y);
       const auto pr = ode::propagate(sh.sys(), sh.sys().mode_at(0.0, za), 0.0, za, sh.tf(y), sh.propagation());
@@ -782,20 +1026,41 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
       return finish(solve::status::not_converged,
                     "continuation to the requested duration / angle stopped at " + format_number(cp.lambda));
     y = cp.y;
+    sched.reset();  // event-located from here
     out.stages.push_back("continuation to the requested duration / angle: " + std::to_string(cp.steps) + " steps");
   }
 
   // The solution with its evidence.
+  // A scheduled solution: its residual includes the switching conditions at the switch times,
+  // and its arcs are those times (the maximum condition checked along them).
   const transfer_shooting fin(problem, a, w, T_req, angle_req);
   Eigen::VectorXd F;
-  if (!fin.residual(y, F, nullptr))
-    return finish(solve::status::not_converged, "the final propagation failed");
+  const bool final_ok = sched ? [&] {
+    const scheduled_shooting ss(fin, sched->modes);
+    return ss.residual(ss.join(y, sched->times), F, nullptr);
+  }() : fin.residual(y, F, nullptr);
+  if (!final_ok) return finish(solve::status::not_converged, "the final propagation failed");
   const z_type za = fin.z0(y);
   solve::boundary_data<n> bc;
   bc.x0 = za.head<5>();
   bc.tf = fin.tf(y);
-  const solve::shooting<system, no_terminal> ev(fin.sys(), no_terminal{}, bc, fin.propagation());
-  out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
+  if (sched) {
+    const solve::shooting<scheduled_system, no_terminal> ev(scheduled_system(fin.sys(), *sched), no_terminal{}, bc,
+                                                            fin.propagation());
+    out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
+    // evaluate() takes the switching residual from the guards, here the clock: from sigma instead.
+    // and the switch records' law index from the guard number (the switch's index here): law 0.
+    out.extremal.switching_residual = 0.0;
+    out.extremal.switches.clear();
+    for (const auto& sw : out.extremal.flow.switches) {
+      out.extremal.switching_residual = std::max(
+          out.extremal.switching_residual, std::abs(fin.sys().guard(sw.from, sw.to > sw.from ? 1 : 0, sw.t, sw.x)));
+      out.extremal.switches.push_back({sw.t, 0, system::piece(sw.from, 0), system::piece(sw.to, 0)});
+    }
+  } else {
+    const solve::shooting<system, no_terminal> ev(fin.sys(), no_terminal{}, bc, fin.propagation());
+    out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
+  }
   out.x0 = za.head<5>();
   out.costate0 = za.tail<5>();
   out.duration = bc.tf;
