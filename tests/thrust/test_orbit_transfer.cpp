@@ -208,7 +208,9 @@ TEST(OrbitTransfer, HohmannPrimerClosedForm) {
 // The high-thrust limit: delta-v falls with a towards Hohmann's and never below it.
 TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
   const double dv_h = hohmann(1.0, 1.5);
-  const auto rows = high_thrust_table(circles(0.1), {0.05, 0.2, 1.0});
+  const std::vector<double> a_values{0.05, 0.2, 1.0, 2.0, 5.0, 10.0, 20.0};
+  const auto rows = high_thrust_table(circles(0.1), a_values);
+  ASSERT_EQ(rows.size(), a_values.size());
   double previous = 1e9;
   for (const auto& row : rows) {
     ASSERT_EQ(row.status, solve::status::optimal) << row.a;
@@ -217,11 +219,49 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
     EXPECT_LT(row.delta_v, previous) << row.a;
     previous = row.delta_v;
   }
-  // The gap shrinks like 1/a^2 (burn arcs ~ 1/a, the loss ~ arc^2): from a = 0.2 to 1, by 25.
-  const double ratio = (rows[1].delta_v - dv_h) / (rows[2].delta_v - dv_h);
-  EXPECT_GT(ratio, 20.0);
-  EXPECT_LT(ratio, 30.0);
-  EXPECT_LT(rows.back().delta_v - dv_h, 1e-5);
+  // The gap shrinks like 1/a^2 (burn arcs ~ 1/a, the loss ~ arc^2): by 25 from a = 0.2 to 1 and
+  // from a = 2 to 10, by 4 from a = 10 to 20.
+  auto gap = [&](int i) { return rows[i].delta_v - dv_h; };
+  EXPECT_GT(gap(1) / gap(2), 20.0);
+  EXPECT_LT(gap(1) / gap(2), 30.0);
+  EXPECT_GT(gap(3) / gap(5), 24.0);
+  EXPECT_LT(gap(3) / gap(5), 26.0);
+  EXPECT_GT(gap(5) / gap(6), 3.9);
+  EXPECT_LT(gap(5) / gap(6), 4.1);
+  EXPECT_LT(gap(2), 1e-5);
+  EXPECT_LT(gap(6), 5e-9);
+}
+
+// At a = 10 the burns span half a degree and about 0.4 degree: the solution (reached by the thrust
+// continuation with the switch times as unknowns) passes the PMP checks, the seed's Hbar_1 (3.5)
+// from the multipliers has the sign of the throttle at the burns' midpoints and along the coast,
+// and the control flown on the equations of motion integrated here reaches the target circle.
+TEST(OrbitTransfer, HighThrustSolutionCheckedIndependently) {
+  const double a = 10.0, c = 1.0;
+  const auto s = solve_orbit_transfer(circles(a));
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  ASSERT_EQ(s.burns.size(), 2u);
+  expect_pmp_checks(s);
+  EXPECT_LE(std::abs(s.checks.hamiltonian), 1e-9);
+  EXPECT_LT(s.burns[0].end - s.burns[0].start, 0.01);  // ~ (1 - e^-dv1) c / a
+  auto h1_at = [&](double t) {
+    const auto z = at(s, t);
+    vec5 x = z.head<5>(), lam = z.tail<5>();
+    lam(polar::mu) -= 1 / (x(polar::mu) * x(polar::mu));
+    return polar_h1_max(x, lam, c);
+  };
+  for (const auto& b : s.burns) EXPECT_GT(h1_at(0.5 * (b.start + b.end)), 0.0);
+  for (int k = 1; k < 100; ++k) {
+    const double t = s.burns[0].end + (s.burns[1].start - s.burns[0].end) * k / 100;
+    EXPECT_LT(h1_at(t), 0.0) << t;
+  }
+  for (const double ts : s.switch_times) EXPECT_LE(std::abs(h1_at(ts)), 1e-9) << ts;
+  const vec5 x = fly_program(s, burn_times(s), a, c, [&](double t) { return direction(s, t); });
+  EXPECT_LE(std::abs(x(polar::r) - 1.5), 1e-10);
+  EXPECT_LE(std::abs(x(polar::u_r)), 1e-10);
+  EXPECT_LE(std::abs(x(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-10);
+  const double burning = s.burns[0].end - s.burns[0].start + s.burns[1].end - s.burns[1].start;
+  EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-12));
 }
 
 // A feasible neighbour of the found control: the steering angle perturbed by the smooth bump
