@@ -221,6 +221,25 @@ weights fuel_weights(double c) { return {1 / c, 0.0}; }
 // the energy cost (1/(2 a c)) int |u|^2, eps = 0 the fuel.
 weights homotopy_weights(double a, double c, double eps) { return {(1 - eps) / c, eps / (a * c)}; }
 
+// A trial propagation that spends the whole mass (1/mu -> 0 after c / a of full thrust) crawls
+// into the singularity: the steps shrink like 1/mu and it ends at max_steps (mu ~ 1e7 - 1e8 there;
+// 8 such trials, ~3.5 s each at Odeint's 200000 steps, in the 34 s the circle 1 -> 6 with c = 0.3,
+// a = 0.1 took to fail, measured). Beyond mu = M*/M = 1e4 (99.99 % of the mass spent) the
+// right-hand side is NaN, which ends the propagation as non-finite at once: such a trial is a
+// failed evaluation (a large residual for the trust region), and no solution is sought there.
+template <class Base>
+class mass_bounded : public Base {
+ public:
+  static constexpr double mu_max = 1e4;
+  using Base::Base;
+  template <class S>
+  Eigen::Matrix<S, 10, 1> rhs(int mode, const S& t, const Eigen::Matrix<S, 10, 1>& z) const {
+    Eigen::Matrix<S, 10, 1> dz = Base::rhs(mode, t, z);
+    if (pmp::detail::value_of(z(polar::mu)) > mu_max) dz.setConstant(S(std::numeric_limits<double>::quiet_NaN()));
+    return dz;
+  }
+};
+
 class transfer_shooting {
  public:
   transfer_shooting(const orbit_transfer_problem& pb, double a, weights w, double duration,
@@ -366,7 +385,8 @@ class transfer_shooting {
   layout m_L;
   double m_a, m_l1, m_duration, m_angle;
   system m_sys;
-  coast_jumping<system> m_flow;  // m_sys with its coasts in closed form (when the problem asks)
+  mass_bounded<coast_jumping<system>> m_flow;  // m_sys with its coasts in closed form (when the
+                                               // problem asks), trials spending the mass cut short
   ode::hybrid_options m_prop;
 };
 
@@ -437,11 +457,6 @@ class scheduled_shooting {
     v.head(m_n) = y.head(m_n);
     for (int k = 0; k < m_s; ++k) v(m_n + k) = times[k];
     return v;
-  }
-  [[nodiscard]] schedule schedule_at(const Eigen::VectorXd& v) const {
-    schedule s{m_modes, {}};
-    for (int k = 0; k < m_s; ++k) s.times.push_back(v(m_n + k));
-    return s;
   }
 
   bool residual(const Eigen::VectorXd& v, Eigen::VectorXd& F, Eigen::MatrixXd* J) const {
@@ -550,8 +565,37 @@ class scheduled_system : public system {
   schedule m_s;
 };
 
+// The extremal of y along the arcs of s with its evidence (solve::shooting::evaluate), the
+// switching residual and the switch records from sigma (evaluate() reads both from the guards,
+// here the clock).
+solve::extremal<10> scheduled_evidence(const transfer_shooting& sh, const schedule& s, const Eigen::VectorXd& y) {
+  const z_type za = sh.z0(y);
+  solve::boundary_data<n> bc;
+  bc.x0 = za.head<5>();
+  bc.tf = sh.tf(y);
+  const solve::shooting<scheduled_system, no_terminal> ev(scheduled_system(sh.sys(), s), no_terminal{}, bc,
+                                                          sh.propagation());
+  solve::extremal<10> e = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
+  e.switching_residual = 0.0;
+  e.switches.clear();
+  for (const auto& sw : e.flow.switches) {
+    e.switching_residual =
+        std::max(e.switching_residual, std::abs(sh.sys().guard(sw.from, sw.to > sw.from ? 1 : 0, sw.t, sw.x)));
+    e.switches.push_back({sw.t, 0, system::piece(sw.from, 0), system::piece(sw.to, 0)});
+  }
+  return e;
+}
+
+// Whether the arcs of s are those of the maximum principle for y: sigma on the side of each arc's
+// piece at every step point (to 1e-9).
+bool arcs_hold(const transfer_shooting& sh, const schedule& s, const Eigen::VectorXd& y) {
+  return scheduled_evidence(sh, s, y).max_condition_violation <= 1e-9;
+}
+
 // The start from the impulsive transfer at thrust a: y and a summary of it.
-Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L) {
+// `burns`, when given, receives the two burn durations of the start.
+Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L,
+                                std::array<double, 2>* burns = nullptr) {
   const double c = pb.engine.c;
   const orbit_spec from = departure_orbit(pb);
   const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
@@ -561,6 +605,7 @@ Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, doub
   const double m1 = std::exp(-(1 + margin) * imp.dv1 / c);
   const double mf = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
   const double t1 = (1 - m1) * c / a, t2 = (m1 - mf) * c / a;  // burn durations (1/mu linear)
+  if (burns) *burns = {t1, t2};
   const double at = 0.5 * (imp.r_dep + imp.r_arr);
   const double et = std::abs(imp.r_arr - imp.r_dep) / (imp.r_arr + imp.r_dep);
   const double kt = std::sqrt(2 * imp.r_dep * imp.r_arr / (imp.r_dep + imp.r_arr));
@@ -656,7 +701,12 @@ thrust_path continue_in_thrust(const orbit_transfer_problem& pb, weights w, doub
     const scheduled_shooting sh(base, s0.modes);
     auto r = solver(sh, guess);
     if (!accepted(r) && have_prev) r = solver(sh, v);
+    // A member whose held arcs violate the maximum condition ends the path: the thrust
+    // structure changed there (a burn split or appeared), which the held arcs cannot follow.
     if (accepted(r)) {
+      if (!arcs_hold(base, {s0.modes, std::vector<double>(r.y.data() + n_y, r.y.data() + r.y.size())},
+                     r.y.head(n_y)))
+        break;
       v_prev = v;
       a_prev = a_cur;
       v = r.y;
@@ -923,6 +973,26 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
         break;
       }
     }
+    if (!ok(r) && !options.energy_homotopy_only) {
+      // The impulsive start (no margin) on the scheduled shooting: the two burns of the impulsive
+      // transfer are arcs by construction, [0, t1] and the second centred on the arrival apse,
+      // where the event-located shot must find the second burn from a switching function that
+      // only grazes its threshold there (missed, e.g., for the circle 1 -> 6 with c = 0.3 at every
+      // a tried, 0.1 ... 10: one switch, then coasting to the end; measured).
+      std::array<double, 2> tb{};
+      const Eigen::VectorXd y0 = impulsive_start(free_pb, a, 0.0, Lf, &tb);
+      const transfer_shooting sh(free_pb, a, w, 0.0, 0.0);
+      const scheduled_shooting ss(sh, {1, 0, 1});
+      const auto rs = count(ss, ss.join(y0, {tb[0], sh.tf(y0) - tb[1]}));
+      const schedule s1{ss.modes(), std::vector<double>(rs.y.data() + Lf.size, rs.y.data() + rs.y.size())};
+      if (ok(rs) && arcs_hold(sh, s1, rs.y.head(Lf.size))) {
+        r = rs;
+        r.y = rs.y.head(Lf.size);
+        sched = s1;
+        out.stages.push_back("the impulsive start's two burns as arcs, switch times as unknowns: " +
+                             std::to_string(rs.iterations) + " iterations");
+      }
+    }
     std::string failures = "impulsive start and thrust homotopy skipped (energy_homotopy_only)";
     if (!ok(r) && !options.energy_homotopy_only) {
       // Thrust homotopy from the acceleration a0 at which the first burn spans about one radian of
@@ -1045,18 +1115,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   bc.x0 = za.head<5>();
   bc.tf = fin.tf(y);
   if (sched) {
-    const solve::shooting<scheduled_system, no_terminal> ev(scheduled_system(fin.sys(), *sched), no_terminal{}, bc,
-                                                            fin.propagation());
-    out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
-    // evaluate() takes the switching residual from the guards, here the clock: from sigma instead.
-    // and the switch records' law index from the guard number (the switch's index here): law 0.
-    out.extremal.switching_residual = 0.0;
-    out.extremal.switches.clear();
-    for (const auto& sw : out.extremal.flow.switches) {
-      out.extremal.switching_residual = std::max(
-          out.extremal.switching_residual, std::abs(fin.sys().guard(sw.from, sw.to > sw.from ? 1 : 0, sw.t, sw.x)));
-      out.extremal.switches.push_back({sw.t, 0, system::piece(sw.from, 0), system::piece(sw.to, 0)});
-    }
+    out.extremal = scheduled_evidence(fin, *sched, y);
   } else {
     const solve::shooting<system, no_terminal> ev(fin.sys(), no_terminal{}, bc, fin.propagation());
     out.extremal = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
@@ -1110,6 +1169,11 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   if (!(sum.residual_norm <= 1e-9))
     return finish(solve::status::not_converged, "boundary residual " + format_number(sum.residual_norm));
   if (out.burns.empty()) return finish(solve::status::not_converged, "the extremal found has no burn");
+  // The arcs held by the thrust continuation must still be those of the maximum principle.
+  if (sched && !(ch.max_condition_violation <= 1e-9))
+    return finish(solve::status::not_converged,
+                  "the arcs held along the thrust continuation violate the maximum condition by " +
+                      format_number(ch.max_condition_violation) + " (the thrust structure changed on the way)");
   if (L.time_free && !(std::abs(ch.hamiltonian) <= 1e-8))
     return finish(solve::status::not_converged,
                   "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");

@@ -639,7 +639,8 @@ TEST(OrbitTransfer, EnergyToFuelHomotopyEndsOnTheDirectSolution) {
 // Checks a fuel solution between the circles 1 and rb independently: more delta-v than Hohmann's
 // (vis-viva), the control flown again on (3.7) reaches the circle, the mass is 1 - (a/c) x burn
 // time, and bumped steering on each burn, the circle restored, burns longer.
-void expect_independently_optimal(const orbit_transfer_solution& s, double a, double c, double rb) {
+void expect_independently_optimal(const orbit_transfer_solution& s, double a, double c, double rb,
+                                  double bump = 0.05) {
   EXPECT_GT(s.delta_v, hohmann(1.0, rb));
   const vec5 x = fly_program(s, burn_times(s), a, c, [&](double t) { return direction(s, t); });
   EXPECT_NEAR(x(polar::r), rb, 1e-7);
@@ -649,28 +650,46 @@ void expect_independently_optimal(const orbit_transfer_solution& s, double a, do
   for (const auto& b : s.burns) burning += b.end - b.start;
   EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-11));
   for (int which = 0; which < static_cast<int>(s.burns.size()); ++which) {
-    const double d = neighbour_burn_increase(s, a, c, rb, which, 0.05);
+    const double d = neighbour_burn_increase(s, a, c, rb, which, bump);
     EXPECT_TRUE(std::isfinite(d)) << which;
     EXPECT_GT(d, 0.0) << "burn " << which;
-    std::printf("  bump 0.05 on burn %d: burn time %+.3e\n", which + 1, d);
+    std::printf("  bump %g on burn %d: burn time %+.3e\n", bump, which + 1, d);
   }
 }
 
-// A case of the coverage sweep that neither the impulsive start nor the thrust homotopy solves
-// (circle 1 -> 2, a = 0.3, c = 0.3: short burns with a large mass flow): optimal by the
-// energy-to-fuel homotopy, and optimal by the independent checks above.
-TEST(OrbitTransfer, FormerlyFailingCaseSolvedByTheEnergyToFuelHomotopy) {
+// Cases of the coverage sweep that the event-located shot from the impulsive start misses (its
+// switching function only grazes the threshold at the arrival apse, so the second burn is not
+// found): solved with the impulsive start's two burns as arcs and the switch times as unknowns,
+// and optimal by the independent checks above. Circle 1 -> 2, a = 0.3, c = 0.3 (formerly solved
+// only by the energy-to-fuel homotopy: that route, forced, ends on the same final mass); circle
+// 1 -> 6 with c = 0.3 at a = 0.1 and 0.3 (formerly not_converged after 50 s and 120 s: the
+// members of the energy start spent the whole mass).
+TEST(OrbitTransfer, FormerlyFailingCasesSolvedWithTheImpulsiveBurnsAsArcs) {
   orbit_transfer_problem p = circles(0.3);
   p.engine.c = 0.3;
   p.target_orbit = orbit_spec::circle(2.0);
   const auto s = solve_orbit_transfer(p);
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
-  bool homotopy = false;
-  for (const auto& st : s.stages) homotopy = homotopy || st.find("energy-to-fuel homotopy") != std::string::npos;
-  EXPECT_TRUE(homotopy);
   expect_pmp_checks(s);
   EXPECT_EQ(s.burns.size(), 2u);
   expect_independently_optimal(s, 0.3, 0.3, 2.0);
+  const auto h = solve_orbit_transfer(p, {.energy_homotopy_only = true});
+  ASSERT_EQ(h.summary.status, solve::status::optimal) << h.summary.reason;
+  EXPECT_TRUE(near(h.final_mass, s.final_mass, 1e-9));  // the event-located route's floor
+  for (const double a : {0.1, 0.3}) {
+    orbit_transfer_problem q = circles(a);
+    q.engine.c = 0.3;
+    q.target_orbit = orbit_spec::circle(6.0);
+    const auto t = solve_orbit_transfer(q);
+    ASSERT_EQ(t.summary.status, solve::status::optimal) << a << ": " << t.summary.reason;
+    expect_pmp_checks(t);
+    EXPECT_EQ(t.burns.size(), 2u) << a;
+    EXPECT_GT(t.delta_v, hohmann(1.0, 6.0)) << a;
+    // The 8 Gauss-Newton steps of the restoration do not bring a 0.05 rad bump on the second burn
+    // back to 1e-8 here, nor 0.02 at a = 0.1: bumps of 0.02 and 0.005 rad (the increase is second
+    // order: burn 1 at a = 0.1, 5.0e-5 at 0.02 and 3.1e-6 at 0.005, measured).
+    expect_independently_optimal(t, a, 0.3, 6.0, a < 0.2 ? 0.005 : 0.02);
+  }
 }
 
 // Three- and four-burn extremals found by the solver (a = 0.03: circle 1 -> 3 with c = 0.3 and
