@@ -45,17 +45,43 @@
 // delta-v margin (0.02, else 0.05, 0.1, 0.01): finite burns lose delta-v to gravity, and with the
 // exact impulsive values the switching function only touches its threshold at the second apse,
 // so the second burn would be missed. Shot directly on the bang-bang law with the burns found by
-// the switching events; if that fails, a homotopy in the thrust a from the value at which the first
-// burn spans one radian (wide switching windows). A fixed duration or angle is then reached
-// by continuation from the free solution.
-// If both fail: the energy-to-fuel homotopy (below) at a fixed duration, then the duration
+// the switching events; if that fails, the same start without margin on the "scheduled shooting"
+// (below): its two burns as arcs by construction, [0, t1] and the second centred on the arrival
+// apse, with the switch times as unknowns (the event-located shot misses the second burn where
+// sigma only grazes l1 there: the circle 1 -> 6 with c = 0.3 at every a tried, 0.1 ... 10, and
+// the circles 1 -> 1.5 with c = 1 at a >= 2; measured); kept if its arcs satisfy the maximum
+// condition. If that fails too, a continuation in the thrust a from the value a0 at which
+// the first burn spans one radian (wide switching windows, where the direct shot converges): the
+// arcs (modes and their order) are those the switching events give at a0, and each member is
+// solved on the scheduled shooting (the switch times as unknowns beside the costate, the
+// switching conditions sigma(t_k) = l1 as equations, the arcs integrated in their modes);
+// members geometric in a (ratio 1.5, squared after an easy member up to 4), each predicted from the
+// last two linearly in 1/a (burn lengths, and the offsets of the costate and switch times from
+// their impulsive limits, go like 1/a); the path stops where a member's arcs violate the maximum
+// condition (the structure changed). Why: shot event-located, the burn lengths come from where
+// sigma crosses l1, and at high thrust sigma grazes it (sigma - l1 ~ w^2 over a burn of length
+// w ~ 1/a, crossing rates ~ w): one ulp of p_u_theta(a) moves the terminal velocity by ~1e-9 at
+// a = 1 between the circles 1 and 1.5 (measured: gain 1e7), rising like a^2, so the residual's
+// rounding floor passes the tolerance at a ~ 1-2. With the switch times as unknowns the terminal
+// conditions depend on them with gain ~a, and the floor is ~1e-14 (measured to a = 100). The
+// solution's evidence is then the extremal along those arcs (switches at the solved times) with
+// the maximum condition checked along it (a violation > 1e-9 is not_converged). A fixed duration or
+// angle is then reached by continuation from the free solution (event-located: at high thrust it
+// meets the floor above; not covered).
+// If all fail: the energy-to-fuel homotopy (below) at a fixed duration, then the duration
 // released.
 // The shooting's propagations jump the coasts in closed form (thrust/coast_jump.hpp; the
 // solution's evidence is integrated); where the direct bang-bang shot from the impulsive start
 // does not converge that way, it is shot again with the coasts integrated before any homotopy.
-// Covered: burn arcs from about 5 degrees up (a <= 1 for the circles 1 -> 1.5 with c = 1; a = 2
-// and 5 end not_converged); two, three and four burns found by the solver (docs/VALIDATION.md:
-// circle 1 -> r2 <= 6, 34 of 36 cases of the sweep; r2 = 6, c = 0.3, a = 0.1 and 0.3 fail).
+// Trial propagations beyond mu = 1e4 (99.99 % of the mass spent) are failed evaluations (they
+// would crawl into the singularity 1/mu -> 0; named simplification: no solution is sought there).
+// Covered: the circles 1 -> 1.5 with c = 1 for a = 0.05 ... 1 by the direct shot and a = 2 ... 100
+// by the scheduled impulsive start (burns of 2.6 degrees at a = 2 down to 0.05 degree at a = 100;
+// gap to Hohmann 2.79e-7 at a = 2, 1.115e-8 at a = 10, 1.1e-10 at a = 100, i.e. 1.115e-6 / a^2;
+// 0.06-0.2 s each; the thrust continuation, tried before that start existed (19cb824), reached the
+// same delta-v to 12 digits from a0 in 0.13-0.14 s; docs/VALIDATION.md); two, three and four burns found by the solver (circle 1 ->
+// r2 <= 6, 36 of 36 cases of the sweep, r2 = 6 with c = 0.3, a = 0.1 and 0.3 by the scheduled
+// impulsive start).
 //
 // Energy criterion (criterion::energy): minimise (1/2) int |u|^2 dt with |u| <= a, same dynamics
 // (3.7), boundary conditions and transversality as fuel (they do not involve the running cost),
@@ -91,8 +117,10 @@
 // Illinois regula falsi on H(T)) and the release there.
 // Covered (circle-to-circle sweep of docs/VALIDATION.md): seven 2-burn cases the other starts miss
 // (c = 0.3 with a = 0.3 or 0.1, r2 <= 3; r2 = 6 with c = 1 or 3), 3 to 30 s each; not a = 2 or 5
-// (1 -> 1.5, c = 1: the fixed-duration fuel path stalls at H ~ 3e-5 and the release fails), nor
-// r2 = 6 with c = 0.3, a >= 0.1 (82 and 341 s to fail: the members spend most of the mass).
+// of 1 -> 1.5, c = 1 (the fixed-duration fuel path stalls at H ~ 3e-5 and the release fails: the
+// event-located floor above), nor r2 = 6 with c = 0.3, a >= 0.1 (the energy start's target
+// continuation stops at 0.87 / 0.83 of the way: its trials spend the whole mass); the scheduled
+// impulsive start solves all four before this path is tried.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
