@@ -1081,10 +1081,14 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     y1.head<4>() = y.head<4>();
     if (L.time_free) y1(L.i_tf) = T0;
     if (L.departure_free) y1(L.i_f0) = y(Lf.i_f0);
+    // A scheduled free solution is continued on the scheduled shooting with its arcs held (the
+    // switch times appended to the unknowns; the maximum condition checked on the result).
     auto at_l = [&](double lambda, const Eigen::VectorXd& guess) {
       const double T = T0 + lambda * (T_req - T0), ang = angle0 + lambda * (angle_req - angle0);
-      return count(transfer_shooting(problem, a, w, T, ang), guess);
+      const transfer_shooting sh(problem, a, w, T, ang);
+      return sched ? count(scheduled_shooting(sh, sched->modes), guess) : count(sh, guess);
     };
+    if (sched) y1 = scheduled_shooting(transfer_shooting(problem, a, w, T0, angle0), sched->modes).join(y1, sched->times);
     // The first member is the free solution itself, up to the gauge of the free-problem
     // equations; solve it first.
     const auto r1 = at_l(0.0, y1);
@@ -1095,8 +1099,8 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     if (!cp.success)
       return finish(solve::status::not_converged,
                     "continuation to the requested duration / angle stopped at " + format_number(cp.lambda));
-    y = cp.y;
-    sched.reset();  // event-located from here
+    y = cp.y.head(L.size);
+    if (sched) sched->times.assign(cp.y.data() + L.size, cp.y.data() + cp.y.size());
     out.stages.push_back("continuation to the requested duration / angle: " + std::to_string(cp.steps) + " steps");
   }
 

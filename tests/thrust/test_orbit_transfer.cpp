@@ -232,10 +232,11 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
   EXPECT_LT(gap(6), 5e-9);
 }
 
-// At a = 10 the burns span half a degree and about 0.4 degree: the solution (reached by the thrust
-// continuation with the switch times as unknowns) passes the PMP checks, the seed's Hbar_1 (3.5)
-// from the multipliers has the sign of the throttle at the burns' midpoints and along the coast,
-// and the control flown on the equations of motion integrated here reaches the target circle.
+// At a = 10 the burns span half a degree and about 0.4 degree: the solution (reached with the
+// switch times as unknowns) passes the PMP checks, the seed's Hbar_1 (3.5) from the multipliers
+// has the sign of the throttle at the burns' midpoints and along the coast, and the control flown
+// on the equations of motion integrated here reaches the target circle; likewise with the duration
+// or the polar angle fixed.
 TEST(OrbitTransfer, HighThrustSolutionCheckedIndependently) {
   const double a = 10.0, c = 1.0;
   const auto s = solve_orbit_transfer(circles(a));
@@ -262,6 +263,23 @@ TEST(OrbitTransfer, HighThrustSolutionCheckedIndependently) {
   EXPECT_LE(std::abs(x(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-10);
   const double burning = s.burns[0].end - s.burns[0].start + s.burns[1].end - s.burns[1].start;
   EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-12));
+  // The duration fixed at 0.95 of the free optimum's, or the polar angle 0.2 rad below its: more
+  // fuel, the constraint met, and the flown control reaches the circle.
+  for (const bool fixed_time : {true, false}) {
+    orbit_transfer_problem p = circles(a);
+    if (fixed_time) p.duration = 0.95 * s.duration;
+    else p.polar_angle = s.polar_angle - 0.2;
+    const auto f = solve_orbit_transfer(p);
+    ASSERT_EQ(f.summary.status, solve::status::optimal) << fixed_time << ": " << f.summary.reason;
+    expect_pmp_checks(f);
+    EXPECT_GT(f.delta_v, s.delta_v + 1e-3) << fixed_time;
+    if (fixed_time) EXPECT_NEAR(f.duration, 0.95 * s.duration, 1e-12);
+    else EXPECT_NEAR(f.polar_angle, s.polar_angle - 0.2, 1e-9);
+    const vec5 xf = fly_program(f, burn_times(f), a, c, [&](double t) { return direction(f, t); });
+    EXPECT_LE(std::abs(xf(polar::r) - 1.5), 1e-9) << fixed_time;
+    EXPECT_LE(std::abs(xf(polar::u_r)), 1e-9) << fixed_time;
+    EXPECT_LE(std::abs(xf(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-9) << fixed_time;
+  }
 }
 
 // A feasible neighbour of the found control: the steering angle perturbed by the smooth bump

@@ -66,8 +66,10 @@
 // conditions depend on them with gain ~a, and the floor is ~1e-14 (measured to a = 100). The
 // solution's evidence is then the extremal along those arcs (switches at the solved times) with
 // the maximum condition checked along it (a violation > 1e-9 is not_converged). A fixed duration or
-// angle is then reached by continuation from the free solution (event-located: at high thrust it
-// meets the floor above; not covered).
+// angle is then reached by continuation from the free solution, on the scheduled shooting with its
+// arcs held when the free solution came from it (a = 2 and 10 between the circles 1 and 1.5,
+// duration 0.95 x or angle 0.2 rad below the free optimum's: 0.09-0.14 s; event-located the first
+// member did not converge).
 // If all fail: the energy-to-fuel homotopy (below) at a fixed duration, then the duration
 // released.
 // The shooting's propagations jump the coasts in closed form (thrust/coast_jump.hpp; the
