@@ -953,7 +953,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   } else {
     constexpr std::array<double, 4> margins{0.02, 0.05, 0.1, 0.01};
     for (const double margin : margins) {
-      if (options.energy_homotopy_only) break;
+      if (options.energy_homotopy_only || options.thrust_continuation_only) break;
       y = impulsive_start(free_pb, a, margin, Lf);
       r = count(transfer_shooting(free_pb, a, w, 0.0, 0.0), y);
       std::string coasts;
@@ -973,7 +973,7 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
         break;
       }
     }
-    if (!ok(r) && !options.energy_homotopy_only) {
+    if (!ok(r) && !options.energy_homotopy_only && !options.thrust_continuation_only) {
       // The impulsive start (no margin) on the scheduled shooting: the two burns of the impulsive
       // transfer are arcs by construction, [0, t1] and the second centred on the arrival apse,
       // where the event-located shot must find the second burn from a switching function that

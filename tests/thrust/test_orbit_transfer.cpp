@@ -263,6 +263,14 @@ TEST(OrbitTransfer, HighThrustSolutionCheckedIndependently) {
   EXPECT_LE(std::abs(x(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-10);
   const double burning = s.burns[0].end - s.burns[0].start + s.burns[1].end - s.burns[1].start;
   EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-12));
+  // The thrust continuation from the one-radian start (forced) ends on the same solution.
+  const auto tc = solve_orbit_transfer(circles(a), {.thrust_continuation_only = true});
+  ASSERT_EQ(tc.summary.status, solve::status::optimal) << tc.summary.reason;
+  bool continued = false;
+  for (const auto& st : tc.stages) continued = continued || st.find("thrust continuation") != std::string::npos;
+  EXPECT_TRUE(continued);
+  EXPECT_TRUE(near(tc.final_mass, s.final_mass, 1e-12));
+  EXPECT_NEAR(tc.burns[1].end, s.burns[1].end, 1e-9);
   // The duration fixed at 0.95 of the free optimum's, or the polar angle 0.2 rad below its: more
   // fuel, the constraint met, and the flown control reaches the circle.
   for (const bool fixed_time : {true, false}) {

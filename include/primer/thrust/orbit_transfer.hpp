@@ -80,8 +80,9 @@
 // Covered: the circles 1 -> 1.5 with c = 1 for a = 0.05 ... 1 by the direct shot and a = 2 ... 100
 // by the scheduled impulsive start (burns of 2.6 degrees at a = 2 down to 0.05 degree at a = 100;
 // gap to Hohmann 2.79e-7 at a = 2, 1.115e-8 at a = 10, 1.1e-10 at a = 100, i.e. 1.115e-6 / a^2;
-// 0.06-0.2 s each; the thrust continuation, tried before that start existed (19cb824), reached the
-// same delta-v to 12 digits from a0 in 0.13-0.14 s; docs/VALIDATION.md); two, three and four burns found by the solver (circle 1 ->
+// 0.06-0.2 s each; the thrust continuation, the route before that start existed (19cb824), reached
+// the same delta-v to 12 digits from a0 in 0.13-0.14 s, and forced (thrust_continuation_only) ends
+// on the same final mass to 1e-12 at a = 10, tested; docs/VALIDATION.md); two, three and four burns found by the solver (circle 1 ->
 // r2 <= 6, 36 of 36 cases of the sweep, r2 = 6 with c = 0.3, a = 0.1 and 0.3 by the scheduled
 // impulsive start).
 //
@@ -233,6 +234,9 @@ struct orbit_transfer_options {
   // Fuel: skip the impulsive start and the thrust homotopy, start by the energy-to-fuel homotopy
   // (to compare the two routes on one problem).
   bool energy_homotopy_only = false;
+  // Fuel: skip the shots from the impulsive start at a, start by the thrust continuation from a0
+  // (to compare the routes on one problem).
+  bool thrust_continuation_only = false;
 };
 orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& problem,
                                              const orbit_transfer_options& options = {});
