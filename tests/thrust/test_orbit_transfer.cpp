@@ -208,7 +208,9 @@ TEST(OrbitTransfer, HohmannPrimerClosedForm) {
 // The high-thrust limit: delta-v falls with a towards Hohmann's and never below it.
 TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
   const double dv_h = hohmann(1.0, 1.5);
-  const auto rows = high_thrust_table(circles(0.1), {0.05, 0.2, 1.0});
+  const std::vector<double> a_values{0.05, 0.2, 1.0, 2.0, 5.0, 10.0, 20.0};
+  const auto rows = high_thrust_table(circles(0.1), a_values);
+  ASSERT_EQ(rows.size(), a_values.size());
   double previous = 1e9;
   for (const auto& row : rows) {
     ASSERT_EQ(row.status, solve::status::optimal) << row.a;
@@ -217,11 +219,75 @@ TEST(OrbitTransfer, HighThrustLimitTendsToHohmann) {
     EXPECT_LT(row.delta_v, previous) << row.a;
     previous = row.delta_v;
   }
-  // The gap shrinks like 1/a^2 (burn arcs ~ 1/a, the loss ~ arc^2): from a = 0.2 to 1, by 25.
-  const double ratio = (rows[1].delta_v - dv_h) / (rows[2].delta_v - dv_h);
-  EXPECT_GT(ratio, 20.0);
-  EXPECT_LT(ratio, 30.0);
-  EXPECT_LT(rows.back().delta_v - dv_h, 1e-5);
+  // The gap shrinks like 1/a^2 (burn arcs ~ 1/a, the loss ~ arc^2): by 25 from a = 0.2 to 1 and
+  // from a = 2 to 10, by 4 from a = 10 to 20.
+  auto gap = [&](int i) { return rows[i].delta_v - dv_h; };
+  EXPECT_GT(gap(1) / gap(2), 20.0);
+  EXPECT_LT(gap(1) / gap(2), 30.0);
+  EXPECT_GT(gap(3) / gap(5), 24.0);
+  EXPECT_LT(gap(3) / gap(5), 26.0);
+  EXPECT_GT(gap(5) / gap(6), 3.9);
+  EXPECT_LT(gap(5) / gap(6), 4.1);
+  EXPECT_LT(gap(2), 1e-5);
+  EXPECT_LT(gap(6), 5e-9);
+}
+
+// At a = 10 the burns span half a degree and about 0.4 degree: the solution (reached with the
+// switch times as unknowns) passes the PMP checks, the seed's Hbar_1 (3.5) from the multipliers
+// has the sign of the throttle at the burns' midpoints and along the coast, and the control flown
+// on the equations of motion integrated here reaches the target circle; likewise with the duration
+// or the polar angle fixed.
+TEST(OrbitTransfer, HighThrustSolutionCheckedIndependently) {
+  const double a = 10.0, c = 1.0;
+  const auto s = solve_orbit_transfer(circles(a));
+  ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
+  ASSERT_EQ(s.burns.size(), 2u);
+  expect_pmp_checks(s);
+  EXPECT_LE(std::abs(s.checks.hamiltonian), 1e-9);
+  EXPECT_LT(s.burns[0].end - s.burns[0].start, 0.01);  // ~ (1 - e^-dv1) c / a
+  auto h1_at = [&](double t) {
+    const auto z = at(s, t);
+    vec5 x = z.head<5>(), lam = z.tail<5>();
+    lam(polar::mu) -= 1 / (x(polar::mu) * x(polar::mu));
+    return polar_h1_max(x, lam, c);
+  };
+  for (const auto& b : s.burns) EXPECT_GT(h1_at(0.5 * (b.start + b.end)), 0.0);
+  for (int k = 1; k < 100; ++k) {
+    const double t = s.burns[0].end + (s.burns[1].start - s.burns[0].end) * k / 100;
+    EXPECT_LT(h1_at(t), 0.0) << t;
+  }
+  for (const double ts : s.switch_times) EXPECT_LE(std::abs(h1_at(ts)), 1e-9) << ts;
+  const vec5 x = fly_program(s, burn_times(s), a, c, [&](double t) { return direction(s, t); });
+  EXPECT_LE(std::abs(x(polar::r) - 1.5), 1e-10);
+  EXPECT_LE(std::abs(x(polar::u_r)), 1e-10);
+  EXPECT_LE(std::abs(x(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-10);
+  const double burning = s.burns[0].end - s.burns[0].start + s.burns[1].end - s.burns[1].start;
+  EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-12));
+  // The thrust continuation from the one-radian start (forced) ends on the same solution.
+  const auto tc = solve_orbit_transfer(circles(a), {.thrust_continuation_only = true});
+  ASSERT_EQ(tc.summary.status, solve::status::optimal) << tc.summary.reason;
+  bool continued = false;
+  for (const auto& st : tc.stages) continued = continued || st.find("thrust continuation") != std::string::npos;
+  EXPECT_TRUE(continued);
+  EXPECT_TRUE(near(tc.final_mass, s.final_mass, 1e-12));
+  EXPECT_NEAR(tc.burns[1].end, s.burns[1].end, 1e-9);
+  // The duration fixed at 0.95 of the free optimum's, or the polar angle 0.2 rad below its: more
+  // fuel, the constraint met, and the flown control reaches the circle.
+  for (const bool fixed_time : {true, false}) {
+    orbit_transfer_problem p = circles(a);
+    if (fixed_time) p.duration = 0.95 * s.duration;
+    else p.polar_angle = s.polar_angle - 0.2;
+    const auto f = solve_orbit_transfer(p);
+    ASSERT_EQ(f.summary.status, solve::status::optimal) << fixed_time << ": " << f.summary.reason;
+    expect_pmp_checks(f);
+    EXPECT_GT(f.delta_v, s.delta_v + 1e-3) << fixed_time;
+    if (fixed_time) EXPECT_NEAR(f.duration, 0.95 * s.duration, 1e-12);
+    else EXPECT_NEAR(f.polar_angle, s.polar_angle - 0.2, 1e-9);
+    const vec5 xf = fly_program(f, burn_times(f), a, c, [&](double t) { return direction(f, t); });
+    EXPECT_LE(std::abs(xf(polar::r) - 1.5), 1e-9) << fixed_time;
+    EXPECT_LE(std::abs(xf(polar::u_r)), 1e-9) << fixed_time;
+    EXPECT_LE(std::abs(xf(polar::u_theta) - 1 / std::sqrt(1.5)), 1e-9) << fixed_time;
+  }
 }
 
 // A feasible neighbour of the found control: the steering angle perturbed by the smooth bump
@@ -599,7 +665,8 @@ TEST(OrbitTransfer, EnergyToFuelHomotopyEndsOnTheDirectSolution) {
 // Checks a fuel solution between the circles 1 and rb independently: more delta-v than Hohmann's
 // (vis-viva), the control flown again on (3.7) reaches the circle, the mass is 1 - (a/c) x burn
 // time, and bumped steering on each burn, the circle restored, burns longer.
-void expect_independently_optimal(const orbit_transfer_solution& s, double a, double c, double rb) {
+void expect_independently_optimal(const orbit_transfer_solution& s, double a, double c, double rb,
+                                  double bump = 0.05) {
   EXPECT_GT(s.delta_v, hohmann(1.0, rb));
   const vec5 x = fly_program(s, burn_times(s), a, c, [&](double t) { return direction(s, t); });
   EXPECT_NEAR(x(polar::r), rb, 1e-7);
@@ -609,28 +676,46 @@ void expect_independently_optimal(const orbit_transfer_solution& s, double a, do
   for (const auto& b : s.burns) burning += b.end - b.start;
   EXPECT_TRUE(near(s.final_mass, 1 - a / c * burning, 1e-11));
   for (int which = 0; which < static_cast<int>(s.burns.size()); ++which) {
-    const double d = neighbour_burn_increase(s, a, c, rb, which, 0.05);
+    const double d = neighbour_burn_increase(s, a, c, rb, which, bump);
     EXPECT_TRUE(std::isfinite(d)) << which;
     EXPECT_GT(d, 0.0) << "burn " << which;
-    std::printf("  bump 0.05 on burn %d: burn time %+.3e\n", which + 1, d);
+    std::printf("  bump %g on burn %d: burn time %+.3e\n", bump, which + 1, d);
   }
 }
 
-// A case of the coverage sweep that neither the impulsive start nor the thrust homotopy solves
-// (circle 1 -> 2, a = 0.3, c = 0.3: short burns with a large mass flow): optimal by the
-// energy-to-fuel homotopy, and optimal by the independent checks above.
-TEST(OrbitTransfer, FormerlyFailingCaseSolvedByTheEnergyToFuelHomotopy) {
+// Cases of the coverage sweep that the event-located shot from the impulsive start misses (its
+// switching function only grazes the threshold at the arrival apse, so the second burn is not
+// found): solved with the impulsive start's two burns as arcs and the switch times as unknowns,
+// and optimal by the independent checks above. Circle 1 -> 2, a = 0.3, c = 0.3 (formerly solved
+// only by the energy-to-fuel homotopy: that route, forced, ends on the same final mass); circle
+// 1 -> 6 with c = 0.3 at a = 0.1 and 0.3 (formerly not_converged after 50 s and 120 s: the
+// members of the energy start spent the whole mass).
+TEST(OrbitTransfer, FormerlyFailingCasesSolvedWithTheImpulsiveBurnsAsArcs) {
   orbit_transfer_problem p = circles(0.3);
   p.engine.c = 0.3;
   p.target_orbit = orbit_spec::circle(2.0);
   const auto s = solve_orbit_transfer(p);
   ASSERT_EQ(s.summary.status, solve::status::optimal) << s.summary.reason;
-  bool homotopy = false;
-  for (const auto& st : s.stages) homotopy = homotopy || st.find("energy-to-fuel homotopy") != std::string::npos;
-  EXPECT_TRUE(homotopy);
   expect_pmp_checks(s);
   EXPECT_EQ(s.burns.size(), 2u);
   expect_independently_optimal(s, 0.3, 0.3, 2.0);
+  const auto h = solve_orbit_transfer(p, {.energy_homotopy_only = true});
+  ASSERT_EQ(h.summary.status, solve::status::optimal) << h.summary.reason;
+  EXPECT_TRUE(near(h.final_mass, s.final_mass, 1e-9));  // the event-located route's floor
+  for (const double a : {0.1, 0.3}) {
+    orbit_transfer_problem q = circles(a);
+    q.engine.c = 0.3;
+    q.target_orbit = orbit_spec::circle(6.0);
+    const auto t = solve_orbit_transfer(q);
+    ASSERT_EQ(t.summary.status, solve::status::optimal) << a << ": " << t.summary.reason;
+    expect_pmp_checks(t);
+    EXPECT_EQ(t.burns.size(), 2u) << a;
+    EXPECT_GT(t.delta_v, hohmann(1.0, 6.0)) << a;
+    // The 8 Gauss-Newton steps of the restoration do not bring a 0.05 rad bump on the second burn
+    // back to 1e-8 here, nor 0.02 at a = 0.1: bumps of 0.02 and 0.005 rad (the increase is second
+    // order: burn 1 at a = 0.1, 5.0e-5 at 0.02 and 3.1e-6 at 0.005, measured).
+    expect_independently_optimal(t, a, 0.3, 6.0, a < 0.2 ? 0.005 : 0.02);
+  }
 }
 
 // Three- and four-burn extremals found by the solver (a = 0.03: circle 1 -> 3 with c = 0.3 and
