@@ -324,59 +324,52 @@ auto jets_plant(const rigid_body& body, const plant_options& options) {
 
 }  // namespace
 
-linear_time_optimal linear_time_optimal_control(const rigid_body& body, const vec6& x0, double tau) {
-  body.validate();
-  const double c = body.orbit.at(tau).rate;
-  if (body.inertia_b == 1.0 && body.inertia_c == 1.0 && !body.gravity_gradient)
-    return linear_time_optimal_control(x0, c);  // the linearisation is eqs. (1.9)-(1.10) exactly
+namespace {
+
+// The roll/yaw (x1..x4) and pitch (x5, x6) blocks of the body's linearisation at tau (jacobian;
+// the elliptic forcing f0 left out, the rate frozen).
+struct linear_blocks {
+  solve::lti_model<4, 2> roll_yaw;
+  solve::lti_model<2, 1> pitch;
+};
+linear_blocks blocks_of(const rigid_body& body, double tau) {
   const linear_plant lin = linearise(body, tau);
-  // Roll/yaw: the 4 x 4 block, from the A = B = C solution's arcs.
-  solve::lti_model<4, 2> ry_model;
-  ry_model.a = lin.a.topLeftCorner<4, 4>();
-  ry_model.b = lin.b.topLeftCorner<4, 2>();
-  const Eigen::Vector4d x_ry = x0.head<4>();
-  const auto spherical = roll_yaw_time_optimal(x_ry, c);
-  const auto ry = roll_yaw_time_optimal(ry_model, x_ry,
-                                        spherical.summary.status == solve::status::optimal ? spherical.arcs
-                                                                                           : std::vector<jets_arc>{});
-  // Pitch: x6' = u3 / g (+ the gravity-gradient stiffness): switching-time Newton from the closed
-  // form of the scaled double integrator (exact without the gravity gradient), certified.
-  solve::lti_model<2, 1> p_model;
-  p_model.a = lin.a.bottomRightCorner<2, 2>();
-  p_model.b = lin.b.block<2, 1>(4, 2);
-  const Eigen::Vector2d x_p = x0.tail<2>();
-  const double g = 1.0 / p_model.b(1);
+  linear_blocks m;
+  m.roll_yaw.a = lin.a.topLeftCorner<4, 4>();
+  m.roll_yaw.b = lin.b.topLeftCorner<4, 2>();
+  m.pitch.a = lin.a.bottomRightCorner<2, 2>();
+  m.pitch.b = lin.b.block<2, 1>(4, 2);
+  return m;
+}
+
+// The linearisation is eqs. (1.9)-(1.10) exactly.
+bool spherical(const rigid_body& body) {
+  return body.inertia_b == 1.0 && body.inertia_c == 1.0 && !body.gravity_gradient;
+}
+
+pitch_solution pitch_at_rest() {
   pitch_solution pt;
   pt.summary.status = solve::status::optimal;
   pt.summary.reason = "at rest";
-  if (!x_p.isZero(0.0)) {
-    const auto scaled = pitch_time_optimal(g * x_p(0), g * x_p(1));
-    std::vector<Eigen::Matrix<double, 1, 1>> u;
-    std::vector<double> d;
-    for (const auto& a : scaled.arcs) {
-      u.push_back(Eigen::Matrix<double, 1, 1>(a.u));
-      d.push_back(a.duration);
-    }
-    const auto r = solve::solve_durations(p_model, x_p, u, d);
-    const std::array<pmp::scalar_law, 1> law{pmp::scalar_law(-1, 1, 0, 0)};
-    const auto cert = r.converged ? solve::certify_arcs(p_model, x_p, u, r.durations, law, 1.0, true)
-                                  : solve::arc_certificate<2>{};
-    pt.summary.iterations = r.iterations;
-    if (!r.converged || !cert.determined || cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10) {
-      pt.summary.status = solve::status::not_converged;
-      pt.summary.reason = "pitch: switching-time Newton on the linearised pitch axis did not certify";
-    } else {
-      pt.summary.reason = "exact (general linear model): switching-time Newton, certified";
-      pt.summary.residual_norm = r.miss;
-      pt.summary.max_condition_violation = cert.max_condition_violation;
-      pt.summary.switching_residual = cert.switching_residual;
-      pt.summary.hamiltonian_drift = cert.hamiltonian_drift;
-      for (std::size_t j = 0; j < u.size(); ++j) {
-        if (r.durations[j] > 0.0) pt.arcs.push_back({r.durations[j], u[j](0)});
-        pt.settling_time += r.durations[j];
-      }
-    }
-  }
+  return pt;
+}
+
+}  // namespace
+
+linear_time_optimal linear_time_optimal_control(const rigid_body& body, const vec6& x0, double tau) {
+  body.validate();
+  const double c = body.orbit.at(tau).rate;
+  if (spherical(body)) return linear_time_optimal_control(x0, c);
+  const linear_blocks m = blocks_of(body, tau);
+  // Roll/yaw: the 4 x 4 block, from the A = B = C solution's arcs.
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const auto sphere = roll_yaw_time_optimal(x_ry, c);
+  const auto ry = roll_yaw_time_optimal(
+      m.roll_yaw, x_ry, sphere.summary.status == solve::status::optimal ? sphere.arcs : std::vector<jets_arc>{});
+  // Pitch: x6' = u3 / g (+ the gravity-gradient stiffness): switching-time Newton from the closed
+  // form of the scaled double integrator (exact without the gravity gradient), certified.
+  const Eigen::Vector2d x_p = x0.tail<2>();
+  const auto pt = x_p.isZero(0.0) ? pitch_at_rest() : pitch_time_optimal(m.pitch, x_p);
   return merge_axes(ry, pt);
 }
 
@@ -392,30 +385,74 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
       jets_plant(body, options.plant));
 }
 
-linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks) {
-  // An axis at rest needs no solve (and the fuel solvers' T check would be for nothing).
-  const bool ry_rest = x0.head<4>().isZero(0.0), p_rest = x0.tail<2>().isZero(0.0);
+namespace {
+
+// Each axis's fuel optimum for T, or, when T <= 0 or the fuel solve is not optimal (T below the
+// axis's minimum settling time, or no certified solution), its time-optimal control, counted in
+// *fallbacks. An axis at rest needs no solve (and the fuel solvers' T check would be for nothing).
+template <class RollYawFuel, class RollYawTime, class PitchFuel, class PitchTime>
+linear_time_optimal fuel_or_time_per_axis(const vec6& x0, double T, int* fallbacks, const RollYawFuel& ry_fuel,
+                                          const RollYawTime& ry_time, const PitchFuel& p_fuel,
+                                          const PitchTime& p_time) {
   roll_yaw_solution ry;
   ry.summary.status = solve::status::optimal;
   ry.summary.reason = "at rest";
-  if (!ry_rest) {
-    ry = T > 0.0 ? roll_yaw_fuel_optimal(x0.head<4>(), c, T) : roll_yaw_solution{};
+  if (!x0.head<4>().isZero(0.0)) {
+    ry = T > 0.0 ? ry_fuel() : roll_yaw_solution{};
     if (T <= 0.0 || ry.summary.status != solve::status::optimal) {
-      ry = roll_yaw_time_optimal(x0.head<4>(), c);
+      ry = ry_time();
       if (fallbacks) ++*fallbacks;
     }
   }
-  pitch_solution pt;
-  pt.summary.status = solve::status::optimal;
-  pt.summary.reason = "at rest";
-  if (!p_rest) {
-    pt = T > 0.0 ? pitch_fuel_optimal(x0(4), x0(5), T) : pitch_solution{};
+  pitch_solution pt = pitch_at_rest();
+  if (!x0.tail<2>().isZero(0.0)) {
+    pt = T > 0.0 ? p_fuel() : pitch_solution{};
     if (T <= 0.0 || pt.summary.status != solve::status::optimal) {
-      pt = pitch_time_optimal(x0(4), x0(5));
+      pt = p_time();
       if (fallbacks) ++*fallbacks;
     }
   }
   return merge_axes(ry, pt);
+}
+
+}  // namespace
+
+linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks) {
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  return fuel_or_time_per_axis(
+      x0, T, fallbacks, [&] { return roll_yaw_fuel_optimal(x_ry, c, T); }, [&] { return roll_yaw_time_optimal(x_ry, c); },
+      [&] { return pitch_fuel_optimal(x0(4), x0(5), T); }, [&] { return pitch_time_optimal(x0(4), x0(5)); });
+}
+
+linear_time_optimal linear_fuel_optimal_control(const rigid_body& body, const vec6& x0, double tau, double T,
+                                                int* fallbacks) {
+  body.validate();
+  const double c = body.orbit.at(tau).rate;
+  if (spherical(body)) return linear_fuel_optimal_control(x0, c, T, fallbacks);
+  const linear_blocks m = blocks_of(body, tau);
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const Eigen::Vector2d x_p = x0.tail<2>();
+  // Roll/yaw from the A = B = C fuel optimum's arcs (when it has one for this T) and the A = B = C
+  // time-optimal arcs (for the minimum settling time); pitch from the scaled closed forms.
+  std::vector<jets_arc> sphere_time;
+  auto sphere_time_arcs = [&]() -> const std::vector<jets_arc>& {
+    if (sphere_time.empty()) {
+      const auto t = roll_yaw_time_optimal(x_ry, c);
+      if (t.summary.status == solve::status::optimal) sphere_time = t.arcs;
+    }
+    return sphere_time;
+  };
+  return fuel_or_time_per_axis(
+      x0, T, fallbacks,
+      [&] {
+        const auto sphere = roll_yaw_fuel_optimal(x_ry, c, T);
+        return roll_yaw_fuel_optimal(m.roll_yaw, x_ry, T,
+                                     sphere.summary.status == solve::status::optimal ? sphere.arcs
+                                                                                     : std::vector<jets_arc>{},
+                                     sphere_time_arcs());
+      },
+      [&] { return roll_yaw_time_optimal(m.roll_yaw, x_ry, sphere_time_arcs()); },
+      [&] { return pitch_fuel_optimal(m.pitch, x_p, T); }, [&] { return pitch_time_optimal(m.pitch, x_p); });
 }
 
 closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& x0, double T,
@@ -426,7 +463,9 @@ closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& 
   auto res = detail::receding_horizon(
       x0, options, "fuel-optimal",
       [&](const vec6& x, double tau) {
-        return linear_fuel_optimal_control(x, body.orbit.at(tau).rate, T - tau, &fallbacks);
+        return options.model == loop_model::spherical
+                   ? linear_fuel_optimal_control(x, body.orbit.at(tau).rate, T - tau, &fallbacks)
+                   : linear_fuel_optimal_control(body, x, tau, T - tau, &fallbacks);
       },
       jets_plant(body, options.plant));
   res.time_optimal_fallbacks = fallbacks;

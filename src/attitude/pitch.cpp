@@ -5,8 +5,11 @@
 #include <cmath>
 #include <limits>
 
+#include "primer/attitude/detail/fuel_arcs.hpp"
 #include "primer/error.hpp"
 #include "primer/pmp/control_law.hpp"
+#include "primer/solve/arcs.hpp"
+#include "primer/solve/lti.hpp"
 #include "primer/solve/optimal_control.hpp"
 
 namespace primer::attitude {
@@ -256,6 +259,147 @@ std::string pitch_mode_label(const std::vector<control_arc>& arcs) {
   for (const auto& arc : arcs)
     if (arc.u != 0.0) return arc.u < 0 ? "I" : "II";
   return "II";
+}
+
+namespace {
+
+using control1 = Eigen::Matrix<double, 1, 1>;
+
+// The arcs as controls and durations (solve/arcs.hpp), a rest arc appended up to `total`.
+void split_arcs(const std::vector<control_arc>& arcs, std::vector<control1>& u, std::vector<double>& d,
+                double total = 0.0) {
+  double t = 0.0;
+  for (const auto& a : arcs) {
+    u.push_back(control1(a.u));
+    d.push_back(a.duration);
+    t += a.duration;
+  }
+  if (total > t) {
+    u.push_back(control1(0.0));
+    d.push_back(total - t);
+  }
+}
+
+// s takes the arcs (zero-length ones dropped), their figures and the Table 1.1 / 1.3 label.
+void take_arcs(pitch_solution& s, const std::vector<control1>& u, const std::vector<double>& d) {
+  s.arcs.clear();
+  for (std::size_t j = 0; j < u.size(); ++j) push_arc(s.arcs, d[j], u[j](0));
+  fill_figures(s);
+  s.mode = pitch_mode_label(s.arcs);
+}
+
+// Throws primer::input_error naming the field for a non-finite x0 or model.
+void validate(const solve::lti_model<2, 1>& model, const Eigen::Vector2d& x0) {
+  require_finite("attitude", "x0[0]", x0(0));
+  require_finite("attitude", "x0[1]", x0(1));
+  if (!model.a.allFinite() || !model.b.allFinite() || !(model.b(1) != 0.0))
+    throw input_error("model", "attitude: the pitch model's A and b must be finite, with b(1) != 0");
+}
+
+}  // namespace
+
+pitch_solution pitch_time_optimal(const solve::lti_model<2, 1>& model, const Eigen::Vector2d& x0) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(model, x0);
+  if (x0.isZero(0.0)) return rest_solution();
+  // The scaled double integrator (g x5)'' = u3 is exact without the gravity-gradient stiffness.
+  const double g = 1.0 / model.b(1);
+  std::vector<control1> u;
+  std::vector<double> d;
+  split_arcs(pitch_time_optimal(g * x0(0), g * x0(1)).arcs, u, d);
+  const auto r = solve::solve_durations(model, x0, u, d);
+  const std::array<pmp::scalar_law, 1> law{pmp::scalar_law(-1, 1, 0, 0)};
+  const auto cert = r.converged ? solve::certify_arcs(model, x0, u, r.durations, law, 1.0, true)
+                                : solve::arc_certificate<2>{};
+  pitch_solution s;
+  s.summary.iterations = r.iterations;
+  if (!r.converged || !cert.determined || cert.max_condition_violation > 1e-10 || cert.switching_residual > 1e-10) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "pitch: switching-time Newton on the linearised pitch axis did not certify";
+  } else {
+    s.summary.status = solve::status::optimal;
+    s.summary.reason = "exact (general linear model): switching-time Newton, certified";
+    s.summary.residual_norm = r.miss;
+    s.summary.max_condition_violation = cert.max_condition_violation;
+    s.summary.switching_residual = cert.switching_residual;
+    s.summary.hamiltonian_drift = cert.hamiltonian_drift;
+    take_arcs(s, u, r.durations);
+    s.min_settling_time = s.settling_time;
+    s.cost = s.settling_time;
+  }
+  s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+pitch_solution pitch_fuel_optimal(const solve::lti_model<2, 1>& model, const Eigen::Vector2d& x0, double T) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(model, x0);
+  require_finite("attitude", "T", T);
+  if (T < 0.0) throw_input_error("attitude", "T", ">= 0", T);
+  auto finish = [&](pitch_solution& s) -> pitch_solution& {
+    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  };
+  pitch_solution s;
+  if (x0.isZero(0.0)) {
+    s = rest_solution();
+    s.settling_time = T;
+    return finish(s);
+  }
+  const auto fastest = pitch_time_optimal(model, x0);
+  if (fastest.summary.status != solve::status::optimal) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "the minimum settling time could not be found: " + fastest.summary.reason;
+    return finish(s);
+  }
+  const double t_min = fastest.settling_time;
+  s.min_settling_time = t_min;
+  if (T < t_min * (1.0 - 1e-12)) {
+    s.summary.status = solve::status::infeasible;
+    s.summary.reason = "'T' = " + format_number(T) + " is below the minimum settling time " + format_number(t_min) +
+                       " of the linearised pitch axis for this x0; any T >= " + format_number(t_min) + " is feasible";
+    s.summary.residual_norm = s.summary.hamiltonian_drift = s.summary.max_condition_violation =
+        std::numeric_limits<double>::quiet_NaN();
+    return finish(s);
+  }
+  if (T <= t_min * (1.0 + 1e-9)) {
+    // At the minimum time the only admissible control is the time-optimal one.
+    s = fastest;
+    s.settling_time = T;
+    s.cost = s.fuel;
+    s.summary.reason = "T equals the minimum settling time: the fuel-optimal control is the time-optimal one";
+    return finish(s);
+  }
+  // From the scaled closed form (exact without the gravity-gradient stiffness), else from the
+  // time-optimal control, its rest to T appended.
+  const double g = 1.0 / model.b(1);
+  const auto scaled = pitch_fuel_optimal(g * x0(0), g * x0(1), T);
+  std::vector<control1> u;
+  std::vector<double> d;
+  split_arcs(scaled.summary.status == solve::status::optimal ? scaled.arcs : fastest.arcs, u, d, T);
+  detail::fuel_arcs<2, 1> f;
+  const bool ok = detail::fuel_from_guess(model, x0, T, detail::on_off_laws<1>(), detail::costate_cells(model, T), u,
+                                          d, f);
+  s.summary.iterations = fastest.summary.iterations + f.iterations;
+  if (!ok) {
+    s.summary.status = solve::status::not_converged;
+    s.summary.reason = "no certified fuel-optimal control of the linearised pitch axis found (the scaled closed "
+                       "form's switch sequence, Newton on p0 and ascent of the dual from its switches)";
+    return finish(s);
+  }
+  take_arcs(s, f.u, f.tau);
+  s.settling_time = T;
+  s.cost = s.fuel;
+  s.summary.status = solve::status::optimal;
+  s.summary.reason = "exact (general linear model): " + f.path + " (guess: " +
+                     (scaled.summary.status == solve::status::optimal ? "the scaled closed form"
+                                                                      : "the time-optimal control") +
+                     "), certified by the maximum principle";
+  s.summary.residual_norm = f.miss;
+  s.summary.max_condition_violation = f.max_condition_violation;
+  s.summary.switching_residual = f.switching_residual;
+  s.summary.hamiltonian_drift = f.hamiltonian_drift;
+  return finish(s);
 }
 
 Eigen::Vector2d pitch_apply(double x5, double x6, const std::vector<control_arc>& arcs) {

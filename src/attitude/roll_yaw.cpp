@@ -11,6 +11,7 @@
 #include <random>
 
 #include "primer/attitude/detail/arc_sequences.hpp"
+#include "primer/attitude/detail/fuel_arcs.hpp"
 #include "primer/attitude/pitch.hpp"
 #include "primer/error.hpp"
 #include "primer/solve/arcs.hpp"
@@ -237,11 +238,12 @@ Eigen::Matrix<S, 4, 1> seed_fuel_mode_one(int sub, const std::array<S, 5>& t, do
   return x;
 }
 
-const std::array<pmp::scalar_law, 2> on_off = {pmp::scalar_law(-1, 1, 1, 0), pmp::scalar_law(-1, 1, 1, 0)};
+const std::array<pmp::scalar_law, 2>& on_off = detail::on_off_laws<2>();  // eq. (1.28)
 
 // Grid cells for the extrema of p2, p4 on [0, T]: they are sinusoids of angular frequency c
-// (eq. 1.16), whose extrema lie pi / c apart, so cells shorter than that hold at most one.
-int costate_cells(double c, double T) { return 4 + 2 * static_cast<int>(std::ceil(c * T / M_PI)); }
+// (eq. 1.16) (detail::costate_cells).
+int costate_cells(const roll_yaw_jets& model, double T) { return detail::costate_cells(model.c, T); }
+using detail::costate_cells;  // of an lti_model: from the eigenvalues of A
 
 // The switching function of one axis alone (c = 0, linear in tau: sigma = alpha + beta tau) from
 // its fuel-optimal arcs: it equals u_before + u_after (+-1) at each switch of the on-off law.
@@ -306,41 +308,29 @@ Eigen::Vector4d decoupled_fuel_costate(const Eigen::Vector4d& x0, double c, doub
   return {-l1(1), l1(0), -l2(1), l2(0)};
 }
 
-// The arcs of a costate, as jets arcs.
-std::vector<jets_arc> arcs_of_costate(const roll_yaw_jets& model, const Eigen::Vector4d& p0, double T) {
-  const auto a = solve::arcs_from_costate(model, p0, T, on_off, costate_cells(model.c, T));
-  std::vector<jets_arc> out;
-  for (std::size_t j = 0; j < a.u.size(); ++j) out.push_back({a.tau[j], a.u[j]});
-  return out;
+// A certified fuel_arcs result into a roll/yaw solution: the arcs, p0 and the certificate.
+void take_fuel_arcs(const detail::fuel_arcs<4, 2>& f, roll_yaw_solution& out) {
+  out.arcs.clear();
+  for (std::size_t j = 0; j < f.u.size(); ++j) out.arcs.push_back({f.tau[j], f.u[j]});
+  out.costate0 = f.p0;
+  out.summary.hamiltonian_drift = f.hamiltonian_drift;
+  out.summary.max_condition_violation = f.max_condition_violation;
+  out.summary.switching_residual = f.switching_residual;
 }
 
-// Certifies the fuel-optimal arcs of p0 for x0: the switching conditions and the maximum condition
-// with this p0 (the terminal miss and the duality gap are checked by the caller). Near a tangency
-// (a short burn whose switching function barely crosses its boundary, |sigma'| ~ 1e-5 at its
-// ends) a rounding of sigma moves the switch by 1e-16 / |sigma'|, so x(T; p0) cannot get below
-// about 1e-11 however accurate p0 is. The durations of the arcs are then finished by switching-time
-// Newton on the exact flow (solve_durations, sum = T): the arcs keep their sequence, the switches
-// move by about the miss, and the certificate below is taken with p0 on the finished arcs.
-bool certify_fuel(const roll_yaw_jets& model, const Eigen::Vector4d& x0, const Eigen::Vector4d& p0, double T,
-                  roll_yaw_solution& out) {
-  const auto arcs = compress(arcs_of_costate(model, p0, T));
-  const auto u = controls_of(arcs);
-  auto tau = durations_of(arcs);
-  const double miss = solve::flow_arcs(model, x0, u, tau).norm();
-  if (miss > 1e-14 * (1.0 + x0.norm())) {
-    const auto finished = solve::solve_durations(model, x0, u, tau, T);
-    if (finished.miss < miss) tau = finished.durations;
-  }
-  const auto cert = solve::certify_arcs(model, x0, u, tau, on_off, 0.0, false, 24, p0);
-  const double tol = 1e-10 * std::max(1.0, p0.norm());
-  if (!cert.determined || cert.max_condition_violation > tol || cert.switching_residual > tol) return false;
-  out.arcs = arcs;
-  for (std::size_t j = 0; j < arcs.size(); ++j) out.arcs[j].duration = tau[j];
-  out.costate0 = cert.p0;
-  out.summary.hamiltonian_drift = cert.hamiltonian_drift;
-  out.summary.max_condition_violation = cert.max_condition_violation;
-  out.summary.switching_residual = cert.switching_residual;
-  return true;
+// Newton on p0 from p0 (modified), then the certificate of its arcs (detail::shoot_and_certify:
+// a stall just above the target near a tangency has found the switch sequence, and the
+// durations are finished by switching-time Newton); out takes the arcs when certified.
+// out.summary.residual_norm: the shooting's miss. The terminal miss of the finished arcs is the
+// caller's to check (fill_figures).
+template <class Model>
+bool shoot_fuel(const Model& model, const Eigen::Vector4d& x0, double T, Eigen::Vector4d& p0, roll_yaw_solution& out) {
+  detail::fuel_arcs<4, 2> f;
+  const bool ok =
+      detail::shoot_and_certify(model, x0, T, on_off, p0, costate_cells(model, T), f, &out.summary.residual_norm);
+  out.summary.iterations += f.iterations;
+  if (ok) take_fuel_arcs(f, out);
+  return ok;
 }
 
 // The body rates b1 = x2 - c x3, b2 = x4 + c x1 of eq. (2.7): b' = u under eq. (1.9).
@@ -729,12 +719,21 @@ roll_yaw_solution roll_yaw_time_optimal(const Eigen::Vector4d& x0, double c, rol
   return s;
 }
 
-roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0,
-                                        const std::vector<jets_arc>& guess) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+// Throws primer::input_error naming the field for a non-finite x0 or model.
+void validate(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0) {
   for (int i = 0; i < 4; ++i) require_finite("attitude", "x0[" + std::to_string(i) + "]", x0(i));
   if (!model.a.allFinite() || !model.b.allFinite())
     throw input_error("model", "attitude: the roll/yaw model's A and B must be finite");
+}
+
+}  // namespace
+
+roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0,
+                                        const std::vector<jets_arc>& guess) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(model, x0);
   roll_yaw_solution s = exact_time_optimal(model, x0, guess.empty() ? roll_yaw_decoupled_guess(x0) : guess,
                                            "exact (general linear model): switching-time Newton on the "
                                            "matrix-exponential flow, certified by the maximum principle");
@@ -782,35 +781,51 @@ std::string fuel_optimal_mode_label(const std::vector<jets_arc>& arcs) {
   return label_in_table(arcs, fuel_optimal_modes());
 }
 
-roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, double T, roll_yaw_model model) {
-  const auto start = std::chrono::steady_clock::now();
-  validate(x0, c, T);
-  const roll_yaw_jets dyn{c};
+namespace {
+
+// The fixed-T fuel problem by the generic engine alone (energy guess, homotopy to L1), x0
+// validated by the caller.
+template <class Model>
+roll_yaw_solution engine_fuel_optimal(const Model& dyn, const Eigen::Vector4d& x0, double T) {
   roll_yaw_solution s;
   s.settling_time = T;
-  auto finish = [&]() -> roll_yaw_solution& {
-    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return s;
-  };
+  if (x0.isZero()) return at_rest(s);
+  solve::boundary_data<4> bc;
+  bc.x0 = x0;
+  bc.tf = T;
+  bc.free_final_time = false;
+  s = engine_solution(dyn, on_off, 0.0, bc, solve::optimal_control_options{}, true);
+  s.settling_time = T;
+  return s;
+}
+
+// The fuel problem's cases before any fuel solve, for a roll/yaw model with its time-optimal
+// solution from x0 (time_optimal(), its arcs into *fastest_arcs): at rest, the minimum settling time not found, T below it
+// (infeasible), or T at it (the time-optimal control). true when s is then the answer.
+template <class Model, class TimeOptimal>
+bool fuel_settled_by_time_optimal(const Model& dyn, const Eigen::Vector4d& x0, double T,
+                                  const TimeOptimal& time_optimal, roll_yaw_solution& s,
+                                  std::vector<jets_arc>* fastest_arcs = nullptr) {
+  s.settling_time = T;
   if (x0.isZero()) {
     at_rest(s);
     s.arcs = {{T, Eigen::Vector2d::Zero()}};
-    return finish();
+    return true;
   }
   // Feasibility: T must be at least the minimum settling time.
-  const auto fastest = roll_yaw_time_optimal(x0, c);
+  const auto fastest = time_optimal();
   s.summary.iterations = fastest.summary.iterations;
   if (fastest.summary.status != solve::status::optimal) {
     s.summary.status = solve::status::not_converged;
     s.summary.reason = "the minimum settling time could not be found: " + fastest.summary.reason;
-    return finish();
+    return true;
   }
   s.min_settling_time = fastest.settling_time;
   if (T < fastest.settling_time * (1.0 - 1e-12)) {
     s.summary.status = solve::status::infeasible;
     s.summary.reason = "T = " + format_number(T) + " is below the minimum settling time " +
                        format_number(fastest.settling_time) + " for this x0 (time-optimal mode " + fastest.mode + ")";
-    return finish();
+    return true;
   }
   if (T <= fastest.settling_time * (1.0 + 1e-9)) {
     // At the minimum time the only admissible control is the time-optimal one.
@@ -820,20 +835,41 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     fill_figures(s, dyn, x0, true);
     s.settling_time = T;
     s.summary.reason = "T equals the minimum settling time: the fuel-optimal control is the time-optimal one";
-    return finish();
+    return true;
   }
+  if (fastest_arcs) *fastest_arcs = fastest.arcs;
+  return false;
+}
+
+// The figures of a certified fuel optimum with costate p0 (fill_figures, T, the minimum settling
+// time kept, and the duality gap: fuel minus the Lagrange dual at p0).
+template <class Model>
+void fuel_figures(roll_yaw_solution& s, const Model& dyn, const Eigen::Vector4d& x0, double T,
+                  const Eigen::Vector4d& p0) {
+  const double Tmin = s.min_settling_time;
+  fill_figures(s, dyn, x0, true);
+  s.settling_time = T;
+  s.min_settling_time = Tmin;
+  s.duality_gap = s.fuel - solve::costate_dual(dyn, x0, T, on_off, p0, costate_cells(dyn, T));
+}
+
+}  // namespace
+
+roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, double T, roll_yaw_model model) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(x0, c, T);
+  const roll_yaw_jets dyn{c};
+  roll_yaw_solution s;
+  auto finish = [&]() -> roll_yaw_solution& {
+    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  };
+  if (fuel_settled_by_time_optimal(dyn, x0, T, [&] { return roll_yaw_time_optimal(x0, c); }, s)) return finish();
 
   // Exact: Newton on p0 from the decoupled guess; where that stalls, ascent of the dual from the
   // same guess, then Newton; the singular optimum (first for long manoeuvres); the engine last.
   bool ok = false;
-  auto attempt = [&](Eigen::Vector4d& p) {
-    const auto r = solve::shoot_costate(dyn, x0, T, on_off, p, costate_cells(c, T));
-    s.summary.iterations += r.iterations;
-    s.summary.residual_norm = r.miss;
-    // A stall above the target (rounding near a tangency, see certify_fuel) has found the costate
-    // and the switch sequence; certify_fuel finishes the durations.
-    return r.converged || r.miss <= 1e-9 * (1.0 + x0.norm());
-  };
+  auto attempt_certified = [&](Eigen::Vector4d& p) { return shoot_fuel(dyn, x0, T, p, s); };
   const Eigen::Vector4d decoupled = decoupled_fuel_costate(x0, c, T, 2);
   Eigen::Vector4d p0;
   const std::string singular_path =
@@ -849,7 +885,7 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
   }
   if (!ok) {
     p0 = decoupled;
-    ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
+    ok = attempt_certified(p0);
   }
   if (!ok && !long_manoeuvre && singular_fuel(dyn, x0, T, s)) {
     ok = true;
@@ -860,9 +896,9 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     // Far from the decoupled guess (the coupling turns the costate circle of eq. 1.16 through
     // c T; short burns on long coasts) Newton's model of the dual is poor: BFGS on the dual first.
     p0 = decoupled;
-    const auto r = solve::maximise_costate_dual(dyn, x0, T, on_off, p0, 1e-6 * (1.0 + x0.norm()), costate_cells(c, T));
+    const auto r = solve::maximise_costate_dual(dyn, x0, T, on_off, p0, 1e-6 * (1.0 + x0.norm()), costate_cells(dyn, T));
     s.summary.iterations += r.iterations;
-    ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
+    ok = attempt_certified(p0);
     path = "ascent of the dual (BFGS) from the decoupled c = 0 solution, then Newton on p0";
   }
   if (!ok) {
@@ -870,7 +906,7 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
     s.summary.iterations += engine.summary.iterations;
     if (engine.summary.status == solve::status::optimal) {
       p0 = engine.costate0;
-      ok = attempt(p0) && certify_fuel(dyn, x0, p0, T, s);
+      ok = attempt_certified(p0);
     }
     path = "the generic engine, polished by Newton on p0";
     if (!ok) {
@@ -884,11 +920,7 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
       return finish();
     }
   }
-  const double Tmin = s.min_settling_time;
-  fill_figures(s, dyn, x0, true);
-  s.settling_time = T;
-  s.min_settling_time = Tmin;
-  s.duality_gap = s.fuel - solve::costate_dual(dyn, x0, T, on_off, p0, costate_cells(c, T));
+  fuel_figures(s, dyn, x0, T, p0);
   if (s.singular) {
     s.duality_gap = s.fuel + p0.dot(x0);  // no arcs off the dead-zone boundary: g = -p0 . x0
     s.mode = s.mode.empty() ? "singular" : s.mode + " (singular)";
@@ -920,6 +952,7 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
   }
   for (int j = 0; j < 5; ++j) s.arcs[j].duration = tau[j];
   const std::string exact_mode = s.mode;
+  const double Tmin = s.min_settling_time;
   fill_figures(s, dyn, x0, true);
   s.settling_time = T;
   s.min_settling_time = Tmin;
@@ -934,17 +967,59 @@ roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, dou
 
 roll_yaw_solution roll_yaw_fuel_optimal_shooting(const Eigen::Vector4d& x0, double c, double T) {
   validate(x0, c, T);
-  const roll_yaw_jets dyn{c};
+  return engine_fuel_optimal(roll_yaw_jets{c}, x0, T);
+}
+
+roll_yaw_solution roll_yaw_fuel_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0, double T,
+                                        const std::vector<jets_arc>& guess, const std::vector<jets_arc>& time_guess) {
+  const auto start = std::chrono::steady_clock::now();
+  validate(model, x0);
+  require_finite("attitude", "T", T);
+  if (!(T > 0.0)) throw_input_error("attitude", "T", "> 0", format_number(T));
   roll_yaw_solution s;
-  s.settling_time = T;
-  if (x0.isZero()) return at_rest(s);
-  solve::boundary_data<4> bc;
-  bc.x0 = x0;
-  bc.tf = T;
-  bc.free_final_time = false;
-  s = engine_solution(dyn, on_off, 0.0, bc, solve::optimal_control_options{}, true);
-  s.settling_time = T;
-  return s;
+  auto finish = [&]() -> roll_yaw_solution& {
+    s.summary.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return s;
+  };
+  std::vector<jets_arc> fastest;
+  if (fuel_settled_by_time_optimal(model, x0, T, [&] { return roll_yaw_time_optimal(model, x0, time_guess); }, s,
+                                   &fastest))
+    return finish();
+  // Exact: from the guess's arcs (the A = B = C fuel optimum, else the time-optimal control of this
+  // model): its switch sequence re-timed, Newton on p0, ascent of the dual; the engine last.
+  const auto& from = guess.empty() ? fastest : guess;
+  const int cells = costate_cells(model, T);
+  const double miss_tol = 1e-10 * (1.0 + x0.norm());
+  detail::fuel_arcs<4, 2> f;
+  bool ok = detail::fuel_from_guess(model, x0, T, on_off, cells, controls_of(from), durations_of(from), f);
+  s.summary.iterations += f.iterations;
+  std::string path = f.path + (guess.empty() ? " (guess: the time-optimal control)" : "");
+  if (!ok) {
+    const auto engine = engine_fuel_optimal(model, x0, T);
+    s.summary.iterations += engine.summary.iterations;
+    if (engine.summary.status == solve::status::optimal) {
+      Eigen::Vector4d p = engine.costate0;
+      f = {};
+      ok = detail::shoot_and_certify(model, x0, T, on_off, p, cells, f) && f.miss <= miss_tol;
+      s.summary.iterations += f.iterations;
+    }
+    path = "the generic engine, polished by Newton on p0";
+    if (!ok) {
+      s.summary.status = solve::status::not_converged;
+      s.summary.reason = "no certified fuel-optimal control of the general linear model found (the guess's switch "
+                         "sequence, Newton on p0 and ascent of the dual from its switches, and the generic engine: " +
+                         engine.summary.reason + ")";
+      return finish();
+    }
+  }
+  take_fuel_arcs(f, s);
+  s.summary.residual_norm = f.miss;
+  fuel_figures(s, model, x0, T, f.p0);
+  const int switches = static_cast<int>(s.switch_times[0].size() + s.switch_times[1].size());
+  s.summary.status = solve::status::optimal;
+  s.summary.reason = "exact (general linear model): " + path + ", certified by the maximum principle; " +
+                     std::to_string(switches) + " switches" + (s.mode.empty() ? " (no Table 1.4 mode)" : "");
+  return finish();
 }
 
 Eigen::Vector4d seed_fuel_optimal_initial_state(const std::string& mode, const std::array<double, 5>& tau,

@@ -6,9 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
+#include <utility>
 
 #include <Eigen/Geometry>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -717,6 +720,24 @@ att::rigid_body asymmetric_body() {
   return body;
 }
 
+// Minimum fuel of the LP transcription (GLPK, tests/support/lp.hpp) of x' = A x + B u from x0 to
+// the origin in T on `cells` equal cells, the cell integrals by Eigen's matrix exponential of
+// [[A, B], [0, 0]] h; nothing when the LP is infeasible.
+template <int N, int M>
+std::optional<double> block_lp_fuel(const Eigen::Matrix<double, N, N>& A, const Eigen::Matrix<double, N, M>& B,
+                                    const Eigen::Matrix<double, N, 1>& x0, double T, int cells) {
+  const double h = T / cells;
+  Eigen::Matrix<double, N + M, N + M> g = Eigen::Matrix<double, N + M, N + M>::Zero();
+  g.template topLeftCorner<N, N>() = A * h;
+  g.template topRightCorner<N, M>() = B * h;
+  const Eigen::Matrix<double, N + M, N + M> e = g.exp();  // [[e^{Ah}, int_0^h e^{As} ds B], [0, I]]
+  const Eigen::Matrix<double, N, 1> free = (A * T).exp() * x0;
+  return primer::test::min_fuel_lp(free, cells, h, [&](int k) -> Eigen::MatrixXd {
+    const Eigen::Matrix<double, N, N> carry = (A * (T - (k + 1) * h)).exp();
+    return carry * e.template topRightCorner<N, M>();
+  });
+}
+
 // The time-optimal control of the general-inertia linearisation: it brings the linearised plant
 // (integrated by RKF78) to the origin, and the LP transcription of the roll/yaw block (GLPK, 240
 // cells; cell integrals by Eigen's matrix exponential of the 6 x 6 Jacobian) is infeasible 1 %
@@ -740,18 +761,7 @@ TEST(GeneralLinearModel, TimeOptimalReachesTheOriginAndIsBracketedByTheLP) {
     t += a.duration;
     if (a.u.head<2>().cwiseAbs().sum() > 0.0) t_ry = t;
   }
-  auto feasible = [&](double T) {
-    const int cells = 240;
-    const double h = T / cells;
-    Eigen::Matrix<double, 6, 6> g = Eigen::Matrix<double, 6, 6>::Zero();
-    g.topLeftCorner<4, 4>() = A * h;
-    g.topRightCorner<4, 2>() = B * h;
-    const Eigen::Matrix<double, 6, 6> e = g.exp();  // [[e^{Ah}, int_0^h e^{As} ds B], [0, I]]
-    const Eigen::Vector4d free = (A * T).exp() * x0.head<4>();
-    return primer::test::min_fuel_lp(free, cells, h, [&](int k) -> Eigen::MatrixXd {
-             return (A * (T - (k + 1) * h)).exp() * e.topRightCorner<4, 2>();
-           }).has_value();
-  };
+  auto feasible = [&](double T) { return block_lp_fuel<4, 2>(A, B, x0.head<4>(), T, 240).has_value(); };
   EXPECT_FALSE(feasible(0.99 * t_ry));
   EXPECT_TRUE(feasible(1.02 * t_ry));
   const auto sphere = att::linear_time_optimal_control(x0, 0.1);
@@ -780,6 +790,155 @@ TEST(ClosedLoop, GeneralInertiaLinearisationSettlesFasterThanTheSphericalModel) 
               "A = B = C model time %.6f fuel %.6f (%d solves)\n",
               own.time, own.fuel, own.solves, own.open_loop_settling_time, own.open_loop_miss, sphere.time, sphere.fuel,
               sphere.solves);
+}
+
+// Fuel per channel group of merged arcs: roll/yaw (u1, u2) and pitch (u3).
+Eigen::Vector2d axis_fuels(const std::vector<att::jet_arc>& arcs) {
+  Eigen::Vector2d f = Eigen::Vector2d::Zero();
+  for (const auto& a : arcs) {
+    f(0) += a.duration * (std::abs(a.u(0)) + std::abs(a.u(1)));
+    f(1) += a.duration * std::abs(a.u(2));
+  }
+  return f;
+}
+
+// The roll/yaw and pitch blocks of a body's linearisation at tau = 0 as lti models.
+std::pair<primer::solve::lti_model<4, 2>, primer::solve::lti_model<2, 1>> blocks(const att::rigid_body& body) {
+  const auto lin = att::linearise(body, 0.0);
+  primer::solve::lti_model<4, 2> ry;
+  ry.a = lin.a.topLeftCorner<4, 4>();
+  ry.b = lin.b.topLeftCorner<4, 2>();
+  primer::solve::lti_model<2, 1> p;
+  p.a = lin.a.bottomRightCorner<2, 2>();
+  p.b = lin.b.block<2, 1>(4, 2);
+  return {ry, p};
+}
+
+// For A = B = C the general fuel solve is the seed model's: linear_fuel_optimal_control(body, ...)
+// returns the spherical function's control exactly, and the general solvers on the sphere's
+// blocks (matrix-exponential flow; roll/yaw started from the time-optimal control, not from the
+// eq.-1.9 fuel optimum) find the optimum of the eq.-1.9 solver and of the closed form of
+// eqs. (1.30)-(1.34).
+TEST(GeneralLinearModel, FuelOptimalForASphereIsTheSeedModelsOptimum) {
+  att::rigid_body body;
+  body.orbit.c = 0.1;
+  const auto x0 = figure_1_9().x0;
+  const double T = 1.0;
+  int fb_general = 0, fb_sphere = 0;
+  const auto general = att::linear_fuel_optimal_control(body, x0, 0.0, T, &fb_general);
+  const auto sphere = att::linear_fuel_optimal_control(x0, 0.1, T, &fb_sphere);
+  ASSERT_EQ(general.summary.status, primer::solve::status::optimal) << general.summary.reason;
+  ASSERT_EQ(general.arcs.size(), sphere.arcs.size());
+  for (std::size_t j = 0; j < sphere.arcs.size(); ++j) {
+    EXPECT_EQ(general.arcs[j].duration, sphere.arcs[j].duration);
+    EXPECT_EQ(general.arcs[j].u, sphere.arcs[j].u);
+  }
+  EXPECT_EQ(general.fuel, sphere.fuel);
+  EXPECT_EQ(fb_general, fb_sphere);
+  const auto [ry_model, p_model] = blocks(body);
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const auto ry = att::roll_yaw_fuel_optimal(ry_model, x_ry, T);
+  const auto ry_ref = att::roll_yaw_fuel_optimal(x_ry, 0.1, T);
+  ASSERT_EQ(ry.summary.status, primer::solve::status::optimal) << ry.summary.reason;
+  EXPECT_LE(ry.summary.max_condition_violation, 1e-10);
+  EXPECT_LE(ry.summary.switching_residual, 1e-10);
+  EXPECT_LE(ry.terminal_miss, 1e-10);
+  EXPECT_TRUE(near(ry.fuel, ry_ref.fuel, 1e-10)) << ry.fuel << " " << ry_ref.fuel;
+  EXPECT_EQ(ry.mode, ry_ref.mode);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_EQ(ry.switch_times[i].size(), ry_ref.switch_times[i].size()) << i;
+    for (std::size_t k = 0; k < ry.switch_times[i].size(); ++k)
+      EXPECT_NEAR(ry.switch_times[i][k], ry_ref.switch_times[i][k], 1e-9) << i << " " << k;
+  }
+  const auto p = att::pitch_fuel_optimal(p_model, x0.tail<2>(), T);
+  const auto p_ref = att::pitch_fuel_optimal(x0(4), x0(5), T);
+  ASSERT_EQ(p.summary.status, primer::solve::status::optimal) << p.summary.reason;
+  EXPECT_LE(p.summary.max_condition_violation, 1e-10);
+  EXPECT_TRUE(near(p.fuel, p_ref.fuel, 1e-12));
+  ASSERT_EQ(p.switch_times.size(), p_ref.switch_times.size());
+  for (std::size_t k = 0; k < p.switch_times.size(); ++k) EXPECT_NEAR(p.switch_times[k], p_ref.switch_times[k], 1e-12);
+}
+
+// The fuel-optimal control of the general-inertia linearisation (B/A = 1.2, C/A = 0.9, gravity
+// gradient, c = 0.1, Fig. 1.9's x0, T = 1.25 times the minimum settling time): certified to
+// 1e-10, it brings the linearised plant (RKF78) to the origin, and each axis's fuel is the limit
+// of the LP transcription of the same linear problem (GLPK; 200 and 400 cells: upper bounds
+// converging at O(h^2), the control's switches falling inside cells). The A = B = C optimum is
+// not a control of this plant: it misses the origin.
+TEST(GeneralLinearModel, FuelOptimalReachesTheOriginAndIsTheLimitOfTheLP) {
+  const auto body = asymmetric_body();
+  const auto x0 = figure_1_9().x0;
+  const double T = 1.25 * att::linear_time_optimal_control(body, x0, 0.0).settling_time;
+  int fallbacks = 0;
+  const auto sol = att::linear_fuel_optimal_control(body, x0, 0.0, T, &fallbacks);
+  ASSERT_EQ(sol.summary.status, primer::solve::status::optimal) << sol.summary.reason;
+  EXPECT_EQ(fallbacks, 0);
+  EXPECT_LE(sol.summary.max_condition_violation, 1e-10);
+  EXPECT_LE(sol.summary.switching_residual, 1e-10);
+  att::plant_options po;
+  po.model = att::plant_model::linearised;
+  po.integration = tight();
+  const double miss = att::apply_open_loop(body, x0, sol.arcs, po).miss;
+  EXPECT_LT(miss, 1e-9);
+  const auto [ry_model, p_model] = blocks(body);
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const Eigen::Vector2d x_p = x0.tail<2>();
+  const Eigen::Vector2d fuel = axis_fuels(sol.arcs);
+  const auto ry = att::roll_yaw_fuel_optimal(ry_model, x_ry, T);  // from the time-optimal control
+  ASSERT_EQ(ry.summary.status, primer::solve::status::optimal) << ry.summary.reason;
+  EXPECT_TRUE(near(ry.fuel, fuel(0), 1e-10)) << ry.fuel << " " << fuel(0);
+  EXPECT_LE(std::abs(ry.duality_gap), 1e-9);
+  std::array<Eigen::Vector2d, 2> lp;
+  for (int k = 0; k < 2; ++k) {
+    const int cells = 200 << k;
+    const auto a = block_lp_fuel<4, 2>(ry_model.a, ry_model.b, x_ry, T, cells);
+    const auto b = block_lp_fuel<2, 1>(p_model.a, p_model.b, x_p, T, cells);
+    ASSERT_TRUE(a && b) << cells;
+    lp[k] << *a, *b;
+  }
+  for (int i = 0; i < 2; ++i) {
+    const double e200 = lp[0](i) - fuel(i), e400 = lp[1](i) - fuel(i);
+    EXPECT_GT(e400, -1e-9 * fuel(i)) << i;  // the LP's controls are admissible: never below the optimum
+    EXPECT_LT(e400, 2e-4 * fuel(i)) << i;
+    EXPECT_LT(e400, 0.5 * e200 + 1e-9) << i;  // and converge to it
+  }
+  const auto sphere = att::linear_fuel_optimal_control(x0, 0.1, T);
+  const double sphere_miss = att::apply_open_loop(body, x0, sphere.arcs, po).miss;
+  EXPECT_GT(sphere_miss, 1e-3);
+  std::printf("general-inertia linear fuel-optimal, T = %.6f: fuel %.9f (roll/yaw %.9f, %s; pitch %.9f), LP 200/400 "
+              "cells roll/yaw %.9f / %.9f, pitch %.9f / %.9f; linearised miss %.2e; A = B = C control: fuel %.9f, "
+              "linearised miss %.3e\n",
+              T, sol.fuel, fuel(0), ry.mode.c_str(), fuel(1), lp[0](0), lp[1](0), lp[0](1), lp[1](1), miss,
+              sphere.fuel, sphere_miss);
+}
+
+// The fuel closed loop on the nonlinear plant of the asymmetric body (as above, T = 1.25 times the
+// linear minimum settling time), re-solving the body's own linearisation and, beside it, the
+// A = B = C model: both reach the 1e-6 tolerances with on-off jets only, and the body's own
+// linear optimum misses less on the nonlinear plant open loop than the A = B = C one.
+TEST(ClosedLoop, FuelCriterionOnTheBodysOwnLinearisation) {
+  const auto body = asymmetric_body();
+  const auto x0 = figure_1_9().x0;
+  const double T = 1.25 * att::linear_time_optimal_control(body, x0, 0.0).settling_time;
+  att::closed_loop_options opt;
+  const auto own = att::closed_loop_fuel_optimal(body, x0, T, opt);
+  opt.model = att::loop_model::spherical;
+  const auto sphere = att::closed_loop_fuel_optimal(body, x0, T, opt);
+  ASSERT_EQ(own.summary.status, primer::solve::status::optimal) << own.summary.reason;
+  ASSERT_EQ(sphere.summary.status, primer::solve::status::optimal) << sphere.summary.reason;
+  expect_settled_on_the_quaternion_body(body, x0, own);
+  EXPECT_LE(sphere.angle_error, 1e-6);
+  EXPECT_LE(sphere.rate_error, 1e-6);
+  for (const auto& a : own.applied)
+    for (int i = 0; i < 3; ++i) EXPECT_TRUE(std::abs(a.u(i)) == 1.0 || a.u(i) == 0.0) << a.u.transpose();
+  EXPECT_TRUE(near(own.open_loop_fuel, att::linear_fuel_optimal_control(body, x0, 0.0, T).fuel, 1e-12));
+  EXPECT_LT(own.open_loop_miss, sphere.open_loop_miss);
+  std::printf("asymmetric fuel closed loop, T = %.6f: own linearisation time %.6f fuel %.6f (%d solves, %d fallbacks; "
+              "open loop fuel %.6f, miss %.2e); A = B = C model time %.6f fuel %.6f (%d solves, %d fallbacks; open "
+              "loop fuel %.6f, miss %.2e)\n",
+              T, own.time, own.fuel, own.solves, own.time_optimal_fallbacks, own.open_loop_fuel, own.open_loop_miss,
+              sphere.time, sphere.fuel, sphere.solves, sphere.time_optimal_fallbacks, sphere.open_loop_fuel,
+              sphere.open_loop_miss);
 }
 
 }  // namespace

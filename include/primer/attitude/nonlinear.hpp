@@ -240,7 +240,7 @@ enum class loop_model {
 };
 
 struct closed_loop_options {
-  loop_model model = loop_model::linearised;  // time criterion; the fuel loop is spherical
+  loop_model model = loop_model::linearised;  // both criteria (time and fuel loops)
   double sample_period = 0.05;     // h: re-solve interval
   double angle_tolerance = 1e-6;   // stop when max |x1|, |x3|, |x5| <= this ...
   double rate_tolerance = 1e-6;    // ... and max |x2|, |x4|, |x6| <= this
@@ -290,10 +290,20 @@ closed_loop_result closed_loop_time_optimal(const rigid_body& body, const vec6& 
 // time-optimal control instead, counted in *fallbacks.
 // settling_time: the end of the merged control.
 linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks = nullptr);
+// The same for the body's own linearisation at tau (linearise(body, tau), jacobian; the elliptic
+// forcing f0 left out, the rate frozen): roll/yaw by roll_yaw_fuel_optimal on the 4 x 4 block
+// (lti_model, matrix-exponential flow) from the A = B = C fuel optimum's arcs, pitch
+// (x5' = x6, x6' = k x5 + u3 / g) by pitch_fuel_optimal on the 2 x 2 block from the scaled closed
+// form; both certified by the maximum principle to 1e-10. The time-optimal fallbacks are those of
+// linear_time_optimal_control(body, ...). For A = B = C without gravity gradient it is the
+// function above.
+linear_time_optimal linear_fuel_optimal_control(const rigid_body& body, const vec6& x0, double tau, double T,
+                                                int* fallbacks = nullptr);
 
 // Receding-horizon FUEL-optimal control of the nonlinear plant with the overall settling time T:
 // every sample period h the fixed-time fuel problem is re-solved with the remaining time T - tau
-// from the current state (linear_fuel_optimal_control, orbit rate frozen), its first h applied;
+// from the current state (linear_fuel_optimal_control of options.model: the body's
+// linearisation, or eqs. 1.9-1.10; orbit rate frozen), its first h applied;
 // once T - tau is below an axis's minimum settling time that axis re-solves time-optimally, with
 // the exact finishes of closed_loop_time_optimal. The open-loop figures are the first solve's.
 closed_loop_result closed_loop_fuel_optimal(const rigid_body& body, const vec6& x0, double T,

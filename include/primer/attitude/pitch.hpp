@@ -21,6 +21,11 @@
 
 #include "primer/solve/summary.hpp"
 
+namespace primer::solve {
+template <int N, int M>
+struct lti_model;  // solve/lti.hpp
+}  // namespace primer::solve
+
 namespace primer::attitude {
 
 // The pitch axis as a control-affine problem for the PMP engine (pmp/extremal.hpp), eq. (1.10).
@@ -74,6 +79,20 @@ pitch_solution pitch_fuel_optimal(double x5, double x6, double T);
 // The same problems solved by the generic engine (solve/optimal_control.hpp): indirect shooting
 // with switching-function events, initialised automatically.
 pitch_solution pitch_shooting(criterion c, double x5, double x6, double T = 0.0);
+
+// Time-optimal control (|u3| <= 1) of a general pitch model x' = A x + b u3, e.g. the linearised
+// pitch axis x5' = x6, x6' = k x5 + u3 / g of attitude/nonlinear.hpp (k the gravity-gradient
+// stiffness, g = C / A): switching-time Newton on the exact matrix-exponential flow from the
+// closed form of the scaled double integrator (g x5, g x6), g = 1 / b(1) (exact when k = 0),
+// certified by the maximum principle (H = 0, sigma = p6 / g against u3 on every arc).
+pitch_solution pitch_time_optimal(const solve::lti_model<2, 1>& model, const Eigen::Vector2d& x0);
+
+// Fuel-optimal control (eq. 1.26, on-off, bang-off-bang) of the same model with settling time T,
+// from the scaled closed form of eqs. (1.30)-(1.34) (attitude/detail/fuel_arcs.hpp: its switch
+// sequence re-timed with p0 rebuilt from its switches, else Newton on p0, else ascent of the
+// dual), certified to 1e-10 (|sigma| = 1 at the switches, the on-off law on every arc, x(T) = 0).
+// T below the minimum settling time (pitch_time_optimal of the model) gives status infeasible.
+pitch_solution pitch_fuel_optimal(const solve::lti_model<2, 1>& model, const Eigen::Vector2d& x0, double T);
 
 // Final state of the pitch dynamics under piecewise-constant control, integrated exactly.
 Eigen::Vector2d pitch_apply(double x5, double x6, const std::vector<control_arc>& arcs);

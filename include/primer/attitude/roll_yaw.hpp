@@ -136,6 +136,22 @@ roll_yaw_solution roll_yaw_time_optimal(const solve::lti_model<4, 2>& model, con
 roll_yaw_solution roll_yaw_fuel_optimal(const Eigen::Vector4d& x0, double c, double T,
                                         roll_yaw_model model = roll_yaw_model::exact);
 
+// Fuel-optimal control (eq. 1.26, |u1|, |u2| <= 1) with settling time T of a general roll/yaw model
+// x' = A x + B u, e.g. the general-inertia linearisation of attitude/nonlinear.hpp, from `guess`
+// (the arcs of a nearby fuel optimum, e.g. the A = B = C one; the time-optimal control of this
+// model when empty): the guess's switch sequence re-timed by switching-time Newton with p0
+// rebuilt from its switches, else Newton on p0 from that p0 (arcs built exactly from the
+// costate, so the switch count comes out of the solve), else ascent of the dual, else the generic
+// engine; certified by the maximum principle (|sigma_i| = 1 at the switches, the on-off law on
+// every arc, |x(T)| <= 1e-10 (1 + |x0|)). time_guess starts the time-optimal solve that gives
+// the minimum settling time (T below it: infeasible, the minimum stated). No singular optimum is
+// sought: on a singular arc sigma_i = b_i . p(t) is constant, so p is orthogonal to A b_i, ...,
+// A^4 b_i, which span R^4 when det A != 0 and (A, b_i) is controllable (the general-inertia
+// linearisation for B != C, C != A, c > 0); the A = B = C model (det A = 0) has them.
+roll_yaw_solution roll_yaw_fuel_optimal(const solve::lti_model<4, 2>& model, const Eigen::Vector4d& x0, double T,
+                                        const std::vector<jets_arc>& guess = {},
+                                        const std::vector<jets_arc>& time_guess = {});
+
 // The same fuel problem by the generic PMP engine alone (energy guess, homotopy to L1).
 roll_yaw_solution roll_yaw_fuel_optimal_shooting(const Eigen::Vector4d& x0, double c, double T);
 
