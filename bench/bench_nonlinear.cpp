@@ -80,4 +80,46 @@ void BM_NonlinearFuelClosedLoop(benchmark::State& state) {
 }
 BENCHMARK(BM_NonlinearFuelClosedLoop)->Unit(benchmark::kMillisecond);
 
+// The asymmetric body of the general-inertia fuel tests: B/A = 1.2, C/A = 0.9, gravity gradient,
+// circular orbit c = 0.1; T = 1.25 times its linear minimum settling time from Fig. 1.9's state.
+att::rigid_body asymmetric_body() {
+  att::rigid_body b = elliptic_body();
+  b.orbit = {};
+  b.orbit.c = 0.1;
+  return b;
+}
+double asymmetric_fuel_T() {
+  return 1.25 * att::linear_time_optimal_control(asymmetric_body(), figure_1_9_state(), 0.0).settling_time;
+}
+
+// One linear fuel-optimal solve, both axes: the body's own linearisation (lti_model<4, 2> and
+// <2, 1>, matrix-exponential flow, from the A = B = C optimum) or eqs. (1.9)-(1.10).
+void BM_LinearFuelOptimal(benchmark::State& state, bool own) {
+  const auto x0 = figure_1_9_state();
+  const auto body = asymmetric_body();
+  const double T = asymmetric_fuel_T();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(own ? att::linear_fuel_optimal_control(body, x0, 0.0, T).fuel
+                                 : att::linear_fuel_optimal_control(x0, 0.1, T).fuel);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_LinearFuelOptimal, general_inertia, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_LinearFuelOptimal, spherical_model, false)->Unit(benchmark::kMicrosecond);
+
+// One fuel closed-loop run on the asymmetric body from Fig. 1.9's state (h = 0.05) to 1e-6,
+// re-solving its own linearisation or eqs. (1.9)-(1.10).
+void BM_NonlinearFuelClosedLoopAsymmetric(benchmark::State& state, att::loop_model model) {
+  const auto x0 = figure_1_9_state();
+  const auto body = asymmetric_body();
+  const double T = asymmetric_fuel_T();
+  att::closed_loop_options opt;
+  opt.model = model;
+  for (auto _ : state) benchmark::DoNotOptimize(att::closed_loop_fuel_optimal(body, x0, T, opt).time);
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_NonlinearFuelClosedLoopAsymmetric, own_linearisation, att::loop_model::linearised)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_NonlinearFuelClosedLoopAsymmetric, spherical_model, att::loop_model::spherical)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -381,7 +381,7 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
     closed_loop_options cl;
     cl.sample_period = o.sample_period;
     cl.model = o.loop_model == "spherical" ? loop_model::spherical : loop_model::linearised;
-    if (o.crit == "time") r.fields["loop_model"] = o.loop_model;
+    r.fields["loop_model"] = o.loop_model;
     cl.plant.model = o.plant == "nonlinear" ? plant_model::nonlinear : plant_model::linearised;
     const auto res = o.crit == "fuel" ? closed_loop_fuel_optimal(o.body, x0, o.T, cl)
                                       : closed_loop_time_optimal(o.body, x0, cl);
@@ -567,7 +567,7 @@ io::report solve_file(const io::json& doc) {
     only(key, !wheels || axes == "all", "actuator: jets, or wheels with axes: all (the rigid body of eq. 1.6)");
   for (const char* key : {"orbit_rate", "perigee_time"})
     only(key, keys.has("eccentricity"), "an elliptic orbit (with 'eccentricity')");
-  only("loop_model", !wheels && axes == "all", "actuator: jets, axes: all, loop: closed, criterion: time");
+  only("loop_model", !wheels && axes == "all", "actuator: jets, axes: all, loop: closed");
   if (meth == "shooting" && model == "seed") throw_input_error("attitude", "model", "exact with method: shooting", "'seed'");
   if (wheels) {
     const double k = keys.number("k", 1e-6, 1e3, 1.0);
@@ -600,8 +600,7 @@ io::report solve_file(const io::json& doc) {
     o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
     o.loop = keys.choice("loop", {"open", "closed"}, "open");
     o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
-    only("loop_model", o.loop == "closed" && crit == "time",
-         "loop: closed with criterion: time (the fuel loop re-solves eqs. 1.9-1.10)");
+    only("loop_model", o.loop == "closed", "loop: closed (the linear model the closed loop re-solves)");
     if (keys.has("loop_model")) o.loop_model = keys.choice("loop_model", {"linearised", "spherical"}, "linearised");
     if (meth != "closed_form" || model != "exact")
       throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "

@@ -941,4 +941,43 @@ TEST(ClosedLoop, FuelCriterionOnTheBodysOwnLinearisation) {
               sphere.open_loop_miss);
 }
 
+// Random states and bodies: the general fuel solve certifies (1e-10) and reaches the origin of
+// the linearised plant (RKF78) for T from just above to three times the minimum settling time,
+// with at most a tenth of the solves falling back to time-optimal control.
+TEST(GeneralLinearModel, FuelOptimalCertifiesOnRandomStatesAndBodies) {
+  std::mt19937_64 rng(1926);
+  std::uniform_real_distribution<double> ua(-0.2, 0.2), ur(-0.1, 0.1), ub(0.7, 1.4);
+  int solved = 0, total = 0;
+  for (int k = 0; k < primer::test::trials(40); ++k) {
+    att::rigid_body body;
+    do {
+      body.inertia_b = ub(rng);
+      body.inertia_c = ub(rng);
+    } while (body.inertia_c > 1.0 + body.inertia_b || body.inertia_b > 1.0 + body.inertia_c ||
+             1.0 > body.inertia_b + body.inertia_c);
+    body.gravity_gradient = k % 2 == 0;
+    body.orbit.c = 0.1;
+    vec6 x0;
+    x0 << ua(rng), ur(rng), ua(rng), ur(rng), ua(rng), ur(rng);
+    const double Tmin = att::linear_time_optimal_control(body, x0, 0.0).settling_time;
+    for (double f : {1.02, 1.5, 3.0}) {
+      const double T = f * Tmin;
+      int fallbacks = 0;
+      const auto sol = att::linear_fuel_optimal_control(body, x0, 0.0, T, &fallbacks);
+      ++total;
+      EXPECT_EQ(sol.summary.status, primer::solve::status::optimal) << sol.summary.reason;
+      if (sol.summary.status != primer::solve::status::optimal) continue;
+      EXPECT_LE(sol.summary.max_condition_violation, 1e-10);
+      EXPECT_LE(sol.summary.switching_residual, 1e-10);
+      att::plant_options po;
+      po.model = att::plant_model::linearised;
+      po.integration = tight();
+      EXPECT_LT(att::apply_open_loop(body, x0, sol.arcs, po).miss, 1e-9) << k << " " << f;
+      if (fallbacks == 0) ++solved;
+    }
+  }
+  std::printf("general fuel solve on random states/bodies: %d of %d without a time-optimal fallback\n", solved, total);
+  EXPECT_GE(solved, total * 9 / 10);
+}
+
 }  // namespace

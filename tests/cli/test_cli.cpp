@@ -241,6 +241,18 @@ TEST(Cli, FuelClosedLoop) {
   EXPECT_LT(j["settling_time"].get<double>(), 1.2);
   EXPECT_LE(j["final_angle_error"].get<double>(), 1e-6);
   EXPECT_GE(j["time_optimal_fallbacks"].get<int>(), 1);
+  // An asymmetric body with the gravity gradient: the loop re-solves the body's own linearisation
+  // by default and the A = B = C model with loop_model: spherical, each reported.
+  const std::string body = " --set inertia=[1,1.2,0.9] --set gravity_gradient=true --json";
+  const auto own = run("solve " + example("all_fuel_closed_loop.yaml") + body);
+  const auto sphere = run("solve " + example("all_fuel_closed_loop.yaml") + body + " --set loop_model=spherical");
+  ASSERT_EQ(own.code, 0) << own.out;
+  ASSERT_EQ(sphere.code, 0) << sphere.out;
+  const auto jo = nlohmann::json::parse(own.out), js = nlohmann::json::parse(sphere.out);
+  EXPECT_EQ(jo["loop_model"], "linearised");
+  EXPECT_EQ(js["loop_model"], "spherical");
+  for (const auto* x : {&jo, &js}) EXPECT_LE((*x)["final_angle_error"].get<double>(), 1e-6);
+  EXPECT_NE(jo["open_loop"]["terminal_miss"].get<double>(), js["open_loop"]["terminal_miss"].get<double>());
 }
 
 TEST(Cli, EveryAttitudeExampleSolves) {
