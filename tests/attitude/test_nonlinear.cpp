@@ -907,9 +907,9 @@ TEST(GeneralLinearModel, FuelOptimalReachesTheOriginAndIsTheLimitOfTheLP) {
   EXPECT_GT(sphere_miss, 1e-3);
   std::printf("general-inertia linear fuel-optimal, T = %.6f: fuel %.9f (roll/yaw %.9f, %s; pitch %.9f), LP 200/400 "
               "cells roll/yaw %.9f / %.9f, pitch %.9f / %.9f; linearised miss %.2e; A = B = C control: fuel %.9f, "
-              "linearised miss %.3e\n",
+              "linearised miss %.3e\n  (%s)\n",
               T, sol.fuel, fuel(0), ry.mode.c_str(), fuel(1), lp[0](0), lp[1](0), lp[0](1), lp[1](1), miss,
-              sphere.fuel, sphere_miss);
+              sphere.fuel, sphere_miss, sol.summary.reason.c_str());
 }
 
 // The fuel closed loop on the nonlinear plant of the asymmetric body (as above, T = 1.25 times the
