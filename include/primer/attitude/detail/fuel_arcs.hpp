@@ -141,7 +141,7 @@ bool fuel_from_guess(const Model& model, const solve::dmat<Model::n>& x0, double
   constexpr int n = Model::n;
   const double miss_tol = 1e-10 * (1.0 + x0.norm());
   solve::dmat<n> start = solve::dmat<n>::Zero();
-  if (!guess_u.empty()) {
+  if (guess_u.size() >= 2) {  // a switch to rebuild p0 from
     const auto r = solve::solve_durations(model, x0, guess_u, guess_tau, T);
     out.iterations += r.iterations;
     const auto cert = solve::certify_arcs(model, x0, guess_u, r.durations, laws, 0.0, false);
