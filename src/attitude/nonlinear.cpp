@@ -420,8 +420,9 @@ linear_time_optimal fuel_or_time_per_axis(const vec6& x0, double T, int* fallbac
 linear_time_optimal linear_fuel_optimal_control(const vec6& x0, double c, double T, int* fallbacks) {
   const Eigen::Vector4d x_ry = x0.head<4>();
   return fuel_or_time_per_axis(
-      x0, T, fallbacks, [&] { return roll_yaw_fuel_optimal(x_ry, c, T); }, [&] { return roll_yaw_time_optimal(x_ry, c); },
-      [&] { return pitch_fuel_optimal(x0(4), x0(5), T); }, [&] { return pitch_time_optimal(x0(4), x0(5)); });
+      x0, T, fallbacks, [&] { return roll_yaw_fuel_optimal(x_ry, c, T); },
+      [&] { return roll_yaw_time_optimal(x_ry, c); }, [&] { return pitch_fuel_optimal(x0(4), x0(5), T); },
+      [&] { return pitch_time_optimal(x0(4), x0(5)); });
 }
 
 linear_time_optimal linear_fuel_optimal_control(const rigid_body& body, const vec6& x0, double tau, double T,

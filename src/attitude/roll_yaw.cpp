@@ -800,8 +800,9 @@ roll_yaw_solution engine_fuel_optimal(const Model& dyn, const Eigen::Vector4d& x
 }
 
 // The fuel problem's cases before any fuel solve, for a roll/yaw model with its time-optimal
-// solution from x0 (time_optimal(), its arcs into *fastest_arcs): at rest, the minimum settling time not found, T below it
-// (infeasible), or T at it (the time-optimal control). true when s is then the answer.
+// solution from x0 (time_optimal(), its arcs into *fastest_arcs): at rest, the minimum settling
+// time not found, T below it (infeasible), or T at it (the time-optimal control). true when s is
+// then the answer.
 template <class Model, class TimeOptimal>
 bool fuel_settled_by_time_optimal(const Model& dyn, const Eigen::Vector4d& x0, double T,
                                   const TimeOptimal& time_optimal, roll_yaw_solution& s,
