@@ -135,6 +135,25 @@ double add_shot(io::report& r, const formulation_shot& s, double c) {
   return smin;
 }
 
+// The input fields of a maximum-radius report, whatever the formulation.
+io::json max_radius_fields(const max_radius_problem& pb, const std::string& form, const std::string& throttle,
+                           const orbit_spec& initial, const std::string& angle,
+                           const std::vector<std::string>& stages) {
+  return {{"criterion", "final_radius"},
+          {"objective", "maximise final_radius (the seed's Mayer cost J = -r(b))"},
+          {"formulation", form},
+          {"throttle", throttle},
+          {"a", pb.engine.a},
+          {"c", pb.engine.c},
+          {"mass_rate", pb.engine.a / pb.engine.c},
+          {"initial_orbit", {{"apocenter", initial.alpha()}, {"pericenter", initial.beta()}}},
+          {"target_orbit", "circular"},
+          {"duration", pb.tf},
+          {"polar_angle", angle},
+          {"units", units},
+          {"stages", stages}};
+}
+
 // Bryson and Ho's maximum radius shot in psi_state or orbital_linear.
 io::report canonical_max_radius_report(const max_radius_problem& pb, const std::string& form,
                                        const std::string& throttle, const orbit_spec& initial,
@@ -143,19 +162,7 @@ io::report canonical_max_radius_report(const max_radius_problem& pb, const std::
   io::report r;
   r.problem = context;
   r.summary = s.summary;
-  r.fields = {{"criterion", "final_radius"},
-              {"objective", "maximise final_radius (the seed's Mayer cost J = -r(b))"},
-              {"formulation", form},
-              {"throttle", throttle},
-              {"a", pb.engine.a},
-              {"c", pb.engine.c},
-              {"mass_rate", pb.engine.a / pb.engine.c},
-              {"initial_orbit", {{"apocenter", initial.alpha()}, {"pericenter", initial.beta()}}},
-              {"target_orbit", "circular"},
-              {"duration", pb.tf},
-              {"polar_angle", angle},
-              {"units", units},
-              {"stages", s.stages}};
+  r.fields = max_radius_fields(pb, form, throttle, initial, angle, s.stages);
   const bool solved = s.summary.status == solve::status::optimal;
   r.cost = solved ? s.final_radius : std::numeric_limits<double>::quiet_NaN();
   if (!solved) return r;
@@ -221,19 +228,7 @@ io::report max_radius_report(const io::json& doc, io::key_reader& keys, const st
     solved = false;
   }
   r.cost = solved ? s.final_radius : std::numeric_limits<double>::quiet_NaN();
-  r.fields = {{"criterion", "final_radius"},
-              {"objective", "maximise final_radius (the seed's Mayer cost J = -r(b))"},
-              {"formulation", form},
-              {"throttle", throttle},
-              {"a", pb.engine.a},
-              {"c", pb.engine.c},
-              {"mass_rate", pb.engine.a / pb.engine.c},
-              {"initial_orbit", {{"apocenter", initial.alpha()}, {"pericenter", initial.beta()}}},
-              {"target_orbit", "circular"},
-              {"duration", pb.tf},
-              {"polar_angle", angle},
-              {"units", units},
-              {"stages", s.stages}};
+  r.fields = max_radius_fields(pb, form, throttle, initial, angle, s.stages);
   if (!solved) return r;
   const bool full = s.min_switching > 0.0;
   if (!full)

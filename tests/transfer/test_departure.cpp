@@ -5,7 +5,9 @@
 // and checks that order by halving or quartering eps.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "primer/transfer/bodies.hpp"
@@ -242,6 +244,14 @@ std::pair<double, double> grid_minimum(F&& f, int n) {
   return {arg, best};
 }
 
+// The nonlinear J at departure tau0 (+inf when the solve is not optimal).
+double nonlinear_cost_at(const nonlinear_problem& pb, double tau0) {
+  nonlinear_problem q = pb;
+  q.tau0 = tau0;
+  const auto s = solve_nonlinear(q);
+  return s.summary.status == primer::solve::status::optimal ? s.cost : std::numeric_limits<double>::infinity();
+}
+
 TEST(TransferDeparture, TschaunerHempelOptimumIsTheBruteForceMinimum) {
   for (double days : {90.0, 180.0}) {
     const nonlinear_problem pb = mars_earth_days(days);
@@ -270,11 +280,9 @@ TEST(TransferDeparture, NonlinearOptimumIsTheBruteForceMinimum) {
     const auto d = nonlinear_departure(pb);
     ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
     auto cost = [&](double t) {
-      nonlinear_problem q = pb;
-      q.tau0 = t;
-      const auto s = solve_nonlinear(q);
-      EXPECT_EQ(s.summary.status, primer::solve::status::optimal) << t;
-      return s.cost;
+      const double j = nonlinear_cost_at(pb, t);
+      EXPECT_TRUE(std::isfinite(j)) << "not optimal at tau0 " << t;
+      return j;
     };
     constexpr int n = 48;
     const auto [arg, best] = grid_minimum(cost, n);
@@ -315,12 +323,7 @@ TEST(TransferDeparture, NonlinearScanFindsAMinimumFarFromEveryLinearMinimum) {
   pb.T = 9.0;
   const auto d = nonlinear_departure(pb);
   ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
-  auto cost = [&](double t) {
-    nonlinear_problem q = pb;
-    q.tau0 = t;
-    const auto s = solve_nonlinear(q);
-    return s.summary.status == primer::solve::status::optimal ? s.cost : 1e300;
-  };
+  auto cost = [&](double t) { return nonlinear_cost_at(pb, t); };
   constexpr int n = 24;
   const auto [arg, best] = grid_minimum(cost, n);
   EXPECT_LE(d.cost, best * (1 + 1e-12));
