@@ -191,8 +191,17 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
     res.candidate_costs.push_back(solve_at(t));
     half_width.push_back(two_pi / o.search.scan_points);
   }
-  // The nonlinear scan, for minima of the nonlinear J away from the linear ones.
-  if (!m.flat)
+  // The nonlinear scan, for minima of the nonlinear J away from the linear ones. Skipped only
+  // when the nonlinear J cannot depend on tau0: circular initial orbit, circular coplanar target
+  // orbit (a shift of tau0 is a rotation of the whole problem). A flat linear J is not enough:
+  // over whole revolutions the Tschauner-Hempel J of a change of a is flat in tau0 for any e0
+  // (docs/SEEDS.md, "Whole revolutions") while the nonlinear one is not (T = 2 pi, lambda = 0.45,
+  // eps0 = 0.4: J 0.053 at tau0 = 3.67, 0.0097 at 0).
+  const auto& o0 = pb.initial_orbit;
+  const auto& of = pb.target_orbit;
+  const bool symmetric = pb.target == transfer_target::orbit && o0.e == 0.0 && of.e == 0.0 &&
+                         of.i == o0.i && (o0.i == 0.0 || of.raan == o0.raan);
+  if (!symmetric)
     for (int k = 0; k < o.nonlinear_scan; ++k) {
       const double t = two_pi * k / o.nonlinear_scan;
       res.candidates.push_back(t);
@@ -201,8 +210,8 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
     }
   const double best_candidate =
       *std::min_element(res.candidate_costs.begin(), res.candidate_costs.end());
-  // Brent on the nonlinear J from each candidate within the margin (none when the scan was flat:
-  // J does not depend on tau0). A scan point is refined only where the scan has a local minimum
+  // Brent on the nonlinear J from each candidate within the margin (none in the symmetric case).
+  // A scan point is refined only where the scan has a local minimum
   // (not above either neighbour), so that two neighbours of one minimum do not both walk to it.
   const std::size_t first_scan = linear.size();
   auto scan_local_minimum = [&](std::size_t k) {
@@ -212,9 +221,10 @@ nonlinear_departure_result nonlinear_departure(const nonlinear_problem& pb,
     return j <= res.candidate_costs[first_scan + (i + n - 1) % n] &&
            j <= res.candidate_costs[first_scan + (i + 1) % n];
   };
-  if (!m.flat && std::isfinite(best_candidate)) {
+  if (!symmetric && std::isfinite(best_candidate)) {
     for (std::size_t k = 0; k < res.candidates.size(); ++k) {
       if (!(res.candidate_costs[k] <= best_candidate * (1.0 + o.refine_margin))) continue;
+      if (k < first_scan && m.flat) continue;  // a flat linear J's "minimum" is arbitrary
       if (!scan_local_minimum(k)) continue;
       const double h = half_width[k];
       double centre = res.candidates[k];

@@ -337,4 +337,25 @@ TEST(TransferDeparture, NonlinearScanFindsAMinimumFarFromEveryLinearMinimum) {
     EXPECT_GT(circular_distance(d.tau0, d.candidates[k]), 0.5) << d.candidates[k];
 }
 
+// Over a whole revolution the Tschauner-Hempel J of this transfer does not depend on tau0 (the
+// linear search is flat), but the nonlinear one does: e0 = 0.4 to a = 1.4501, e = 0.4 (apse lines
+// aligned; the accuracy study's lambda = 0.4501, eps0 = 0.4) in T = 2 pi. The search must not take
+// the flat linear J for a flat nonlinear one (it did: J 0.0530 at tau0 = 3.67 in one solve, while
+// J(0) = 0.0097; measured now 0.00212 at 3.05).
+TEST(TransferDeparture, FlatLinearJDoesNotStopTheNonlinearSearch) {
+  nonlinear_problem pb;
+  pb.initial_orbit.e = 0.4;
+  pb.target_orbit.a = 1.4501;
+  pb.target_orbit.e = 0.4;
+  pb.T = 2 * pi;
+  const auto d = nonlinear_departure(pb);
+  ASSERT_EQ(d.summary.status, primer::solve::status::optimal) << d.summary.reason;
+  EXPECT_TRUE(d.flat);
+  constexpr int n = 24;
+  const auto [arg, best] = grid_minimum([&](double t) { return nonlinear_cost_at(pb, t); }, n);
+  EXPECT_LE(d.cost, best * (1 + 1e-12));
+  EXPECT_LT(circular_distance(d.tau0, arg), 2 * pi / n);
+  EXPECT_LT(d.cost, 0.5 * nonlinear_cost_at(pb, 0.0));
+}
+
 }  // namespace

@@ -82,9 +82,12 @@ departure_result optimal_departure(const rotating_frame_problem& pb,
 // (at most 4 times). A failed nonlinear solve counts as J = +inf. So that a nonlinear minimum with
 // no linear minimum near it is found too, the nonlinear J is also solved at `nonlinear_scan`
 // evenly spaced tau0 (k 2 pi / nonlinear_scan), each a candidate refined like the others on the
-// bracket of its own spacing either side (skipped when the linear J is flat: then J does not
-// depend on tau0). Simplification left: a nonlinear minimum narrower than that spacing and away
-// from every linear minimum can still be missed.
+// bracket of its own spacing either side. The scan and Brent are skipped only when the nonlinear
+// J cannot depend on tau0 (circular initial orbit, circular coplanar target orbit); a flat linear
+// J is not enough (over whole revolutions the Tschauner-Hempel J of a change of a is flat for any
+// e0, the nonlinear one is not), and a flat linear J's minimum is then not refined. Simplification
+// left: a nonlinear minimum narrower than that spacing and away from every linear minimum can
+// still be missed.
 struct transfer_departure_options {
   periodic_search_options search;  // the scan of the linear J
   int candidates = 3;              // nonlinear: solves at the best linear minima, >= 1
