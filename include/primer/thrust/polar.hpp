@@ -37,8 +37,9 @@ inline constexpr int u_theta = 3;
 inline constexpr int mu = 4;
 }  // namespace polar
 
-// Formulations of the problem (seed sections 3, 4); the psi-as-state (section 6) and the
-// orbital-linear (section 7, theta independent) ones are to follow.
+// The formulations max_radius.hpp and orbit_transfer.hpp shoot in (seed sections 3, 4); the
+// psi-as-state (section 6) and orbital-linear (section 7, theta independent) ones are shot by
+// thrust/formulation_shooting.hpp (canonical_formulation).
 enum class formulation { polar, huv };
 
 // The engine of seed section 2.
