@@ -428,44 +428,25 @@ void compare(formulation_shot& s, solve::status polar_status, double polar_cost)
   s.cost_difference = s.summary.status == solve::status::optimal ? s.cost - polar_cost : nan;
 }
 
-// The polar solver's impulsive start (orbit_transfer.hpp, orbit_transfer.cpp's impulsive_start,
-// which is internal there), written again for the circles this file covers: the Hohmann
-// transfer's primer at the departure apse, eq. (7.28) through hohmann_primer, scaled so that
-// H1 = 0 there (|lambda_u| = M(b) / c, lambda_mu = -M(b) in the Mayer scale of J = -M(b)), carried
-// back along the departure circle by half the first burn, the impulses inflated by `margin`
-// (finite burns lose delta-v to gravity). Duration: the half ellipse plus half the two burns;
-// polar angle: pi plus the angles of the half burns on the two circles.
+// The polar solver's impulsive start (orbit_transfer.hpp, impulsive_burn) in the Mayer scale of
+// J = -M(b): |lambda_u| = M(b) / c and lambda_mu = -M(b) at the start of the first burn, so that
+// H1 = 0 there. Duration: the half ellipse plus half the two burns; polar angle: pi plus the
+// angles of the half burns on the two circles.
 struct impulsive_guess {
   polar_point departure;
   double duration = 0.0, polar_angle = 0.0;
 };
 impulsive_guess impulsive_start(const orbit_transfer_problem& pb, double margin) {
-  const double c = pb.engine.c, a = pb.engine.a;
-  const impulsive_transfer imp = apse_to_apse(pb.initial_orbit, pb.target_orbit);
-  const double m1 = std::exp(-(1 + margin) * imp.dv1 / c);
-  const double mf = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
-  const double t1 = (1 - m1) * c / a, t2 = (m1 - mf) * c / a;  // burn durations (1/mu linear)
-  const double at = 0.5 * (imp.r_dep + imp.r_arr);
-  const double et = std::abs(imp.r_arr - imp.r_dep) / (imp.r_arr + imp.r_dep);
-  const double kt = std::sqrt(2 * imp.r_dep * imp.r_arr / (imp.r_dep + imp.r_arr));
-  const double pi = 3.141592653589793;
-  const double f_dep = imp.raising ? 0.0 : pi;
-  Eigen::Vector3d lam = hohmann_primer(et, kt, f_dep);  // (lambda_r, lambda_u_r, lambda_u_theta)
-  if (!imp.raising) lam = -lam;
-  lam *= (mf / c) / lam.tail<2>().norm();
-  const double r0 = imp.r_dep, rb = imp.r_arr;
-  polar_point apse;
-  apse.x << r0, 0.0, 0.0, 1.0 / std::sqrt(r0), 1.0;
-  apse.lambda << lam(0), 0.0, lam(1), lam(2), -mf;
-  apse.H = polar_h0<double>(apse.x, apse.lambda);
+  const impulsive_burn_start b =
+      impulsive_burn(pb.initial_orbit, pb.target_orbit, pb.engine.a, pb.engine.c, margin, costate_scale::mayer);
+  const double r0 = b.transfer.r_dep, rb = b.transfer.r_arr;
   impulsive_guess g;
-  g.departure = integrate_coast(apse, -0.5 * t1, 1e-12).point;
-  g.departure.lambda *= (mf / c) / g.departure.lambda.segment<2>(polar::u_r).norm();
-  g.departure.lambda(polar::mu) = -mf;  // H1 = 0 at departure
+  g.departure = b.start;  // lambda_mu = -M(b): H1 = 0 at departure
   g.departure.x(polar::theta) = 0.0;  // theta is ignorable
   g.departure.t = 0.0;
-  g.duration = 0.5 * (t1 + t2) + pi * at * std::sqrt(at);
-  g.polar_angle = pi + 0.5 * t1 / (r0 * std::sqrt(r0)) + 0.5 * t2 / (rb * std::sqrt(rb));
+  g.duration = b.duration;
+  g.polar_angle = 3.141592653589793 + 0.5 * b.first_burn / (r0 * std::sqrt(r0)) +
+                  0.5 * b.second_burn / (rb * std::sqrt(rb));
   return g;
 }
 

@@ -592,48 +592,65 @@ bool arcs_hold(const transfer_shooting& sh, const schedule& s, const Eigen::Vect
   return scheduled_evidence(sh, s, y).max_condition_violation <= 1e-9;
 }
 
-// The start from the impulsive transfer at thrust a: y and a summary of it.
-// `burns`, when given, receives the two burn durations of the start.
-Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L,
-                                std::array<double, 2>* burns = nullptr) {
-  const double c = pb.engine.c;
-  const orbit_spec from = departure_orbit(pb);
-  const impulsive_transfer imp = apse_to_apse(from, pb.target_orbit);
+}  // namespace
+
+impulsive_burn_start impulsive_burn(const orbit_spec& from, const orbit_spec& to, double a, double c,
+                                    double margin, costate_scale scale) {
+  impulsive_burn_start b;
+  const impulsive_transfer& imp = b.transfer = apse_to_apse(from, to);
   // The impulses inflated by `margin`: finite burns lose delta-v to gravity, and with the exact
   // impulsive values the switching function only touches its threshold at the second apse (the
   // impulsive extremal is the limit), so that the second burn would be missed.
   const double m1 = std::exp(-(1 + margin) * imp.dv1 / c);
-  const double mf = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
-  const double t1 = (1 - m1) * c / a, t2 = (m1 - mf) * c / a;  // burn durations (1/mu linear)
-  if (burns) *burns = {t1, t2};
+  b.final_mass = std::exp(-(1 + margin) * (imp.dv1 + imp.dv2) / c);
+  const double mf = b.final_mass;
+  b.first_burn = (1 - m1) * c / a;  // burn durations (1/mu linear)
+  b.second_burn = (m1 - mf) * c / a;
   const double at = 0.5 * (imp.r_dep + imp.r_arr);
   const double et = std::abs(imp.r_arr - imp.r_dep) / (imp.r_arr + imp.r_dep);
   const double kt = std::sqrt(2 * imp.r_dep * imp.r_arr / (imp.r_dep + imp.r_arr));
+  b.duration = 0.5 * (b.first_burn + b.second_burn) + std::numbers::pi * at * std::sqrt(at);
   // The impulse's multipliers (the primer at the apse of the transfer ellipse), with the state of
   // the departure orbit there, carried back along the departure orbit by half the first burn's
-  // duration (integrate_coast): the burn starts there, centred on the impulse.
-  const double f_dep = imp.raising ? 0.0 : std::numbers::pi;
-  Eigen::Vector3d lam = hohmann_primer(et, kt, f_dep);
+  // duration: the burn starts there, centred on the impulse.
+  b.apse_true_anomaly = imp.raising ? 0.0 : std::numbers::pi;
+  Eigen::Vector3d lam = hohmann_primer(et, kt, b.apse_true_anomaly);
   if (!imp.raising) lam = -lam;
-  lam *= mf / c;  // |p_u| = M(b) / c at the impulse, p_mu = 1 - M(b) there: sigma = l1
-  const double e0 = from.eccentricity(), k0 = from.k();
+  lam *= mf / c;  // |lambda_u| = M(b) / c at the impulse
   polar_point apse;
-  apse.x = orbit_point(e0, k0, f_dep);
-  apse.lambda << lam(0), 0.0, lam(1), lam(2), 1 - mf;
+  apse.x = orbit_point(from.eccentricity(), from.k(), b.apse_true_anomaly);
+  apse.lambda << lam(0), 0.0, lam(1), lam(2), scale == costate_scale::engine ? 1 - mf : -mf;
   apse.H = 0.0;
-  const polar_point start = integrate_coast(apse, -0.5 * t1, 1e-12).point;
-  lam << start.lambda(polar::r), start.lambda(polar::u_r), start.lambda(polar::u_theta);
-  // sigma = l1 at the start of the burn: the scale of the velocity multipliers.
-  lam *= (mf / c) / lam.tail<2>().norm();
+  b.start = integrate_coast(apse, -0.5 * b.first_burn, 1e-12).point;
+  // The switching threshold at the start of the burn: the scale of the velocity multipliers.
+  const double k = (mf / c) / b.start.lambda.segment<2>(polar::u_r).norm();
+  b.start.lambda(polar::r) *= k;
+  b.start.lambda.segment<2>(polar::u_r) *= k;
+  return b;
+}
+
+namespace {
+
+// The start from the impulsive transfer at thrust a: y and a summary of it.
+// `burns`, when given, receives the two burn durations of the start.
+Eigen::VectorXd impulsive_start(const orbit_transfer_problem& pb, double a, double margin, const layout& L,
+                                std::array<double, 2>* burns = nullptr) {
+  const orbit_spec from = departure_orbit(pb);
+  const impulsive_burn_start b = impulsive_burn(from, pb.target_orbit, a, pb.engine.c, margin, costate_scale::engine);
+  if (burns) *burns = {b.first_burn, b.second_burn};
+  const polar_point& start = b.start;
+  // p_mu = 1 - M(b) there, so that sigma = l1.
   Eigen::VectorXd y = Eigen::VectorXd::Zero(L.size);
-  y << lam(0), lam(1), lam(2), 1 - mf, Eigen::VectorXd::Zero(L.size - 4);
+  y << start.lambda(polar::r), start.lambda(polar::u_r), start.lambda(polar::u_theta), start.lambda(polar::mu),
+      Eigen::VectorXd::Zero(L.size - 4);
   if (L.angle_fixed) y(L.i_ptheta) = 0.0;
-  if (L.time_free) y(L.i_tf) = 0.5 * (t1 + t2) + std::numbers::pi * at * std::sqrt(at);
+  if (L.time_free) y(L.i_tf) = b.duration;
   if (L.departure_free) {
     // The true anomaly of that start on the departure orbit.
+    const double k0 = from.k();
     const double ecos = start.x(polar::u_theta) * k0 - 1, esin = start.x(polar::u_r) * k0;
     double f0 = std::atan2(esin, ecos);
-    if (f0 > f_dep + std::numbers::pi) f0 -= 2 * std::numbers::pi;
+    if (f0 > b.apse_true_anomaly + std::numbers::pi) f0 -= 2 * std::numbers::pi;
     y(L.i_f0) = f0;
   }
   return y;

@@ -260,6 +260,29 @@ impulsive_transfer apse_to_apse(const orbit_spec& from, const orbit_spec& to);
 // ellipse of angular momentum k = 1 / Z: eqs. (7.28) and (7.2) with P0 = e/2, R0 = (e^2 - 2)/2.
 Eigen::Vector3d hohmann_primer(double e, double k, double f);
 
+// The finite-burn start the impulsive transfer from `from` to `to` gives a rocket of acceleration
+// factor a and exhaust velocity c (the automatic start above; also used by
+// formulation_shooting.hpp): the impulses inflated by `margin` (finite burns lose delta-v to
+// gravity), the burn durations from the mass they spend (1/mu linear in time), and the primer of
+// eq. (7.28) at the departure apse carried back along the departure orbit by half the first burn
+// (integrate_coast), where the first burn starts, centred on the impulse.
+struct impulsive_burn_start {
+  impulsive_transfer transfer;
+  double first_burn = 0.0, second_burn = 0.0;  // durations t1, t2
+  double final_mass = 0.0;                     // M(b) / M(a) after the inflated impulses
+  double duration = 0.0;  // half the transfer ellipse's period plus half the two burns
+  double apse_true_anomaly = 0.0;  // of the departure apse on `from` (0 raising, pi lowering)
+  // The start of the first burn on `from` (theta = 0 at the apse, mu = 1): (lambda_r,
+  // lambda_u_r, lambda_u_theta) the carried primer scaled to |lambda_u| = M(b) / c (the switching
+  // threshold there), lambda_theta = 0, lambda_mu by the costate's scale (below).
+  polar_point start;
+};
+// The mass multiplier at the start: the engine's p_mu = 1 - M(b) (this solver's Lagrange form) or
+// the seed's Mayer lambda_mu = -M(b) (J = -M(b)); the others are the same in both scales.
+enum class costate_scale { engine, mayer };
+impulsive_burn_start impulsive_burn(const orbit_spec& from, const orbit_spec& to, double a, double c,
+                                    double margin, costate_scale scale);
+
 // The high-thrust limit: the same problem solved for each acceleration factor.
 struct high_thrust_row {
   double a = 0.0;
