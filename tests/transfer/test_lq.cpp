@@ -228,6 +228,34 @@ TEST(TransitionTable, WindowsAgreeWithDirectIntegration) {
             "transition_table: 'window' must be inside [0, 10], got [-1, 2]");
 }
 
+// The same oscillator declared periodic (its coefficients repeat with 2 pi): Phi and W over
+// several periods composed from one period's (detail::integrate_periodic) agree with one
+// integration over the whole span, with and without a remainder, and so does J.
+struct periodic_mathieu : mathieu {
+  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
+};
+
+TEST(LinearQuadratic, PeriodicCompositionAgreesWithOneIntegrationOverTheWholeSpan) {
+  static_assert(periodic_model<periodic_mathieu> && !periodic_model<mathieu>);
+  const double P = periodic_mathieu::period();
+  for (auto [t0, T] : {std::pair{0.4, 2.0 * P}, std::pair{1.3, 2.0 * P + 0.9}, std::pair{-0.7, 3.0 * P + 5.5},
+                       std::pair{0.2, 0.6 * P}}) {
+    matrix<2, 2> phi, w, phi_d, w_d;
+    ASSERT_TRUE(primer::transfer::detail::integrate_periodic(periodic_mathieu{}, t0, t0 + T,
+                                                             lq_options{}.integration, phi, w));
+    ASSERT_TRUE(primer::transfer::detail::integrate_transition(mathieu{}, t0, t0 + T, lq_options{}.integration,
+                                                               phi_d, w_d));
+    EXPECT_LT((phi - phi_d).norm() / phi_d.norm(), 1e-10) << "T = " << T;
+    EXPECT_LT((w - w_d).norm() / w_d.norm(), 1e-10) << "T = " << T;
+    const auto pb = fixed_end(t0, T, {0.0, 0.2}, {1.0, 0.0});
+    const auto composed = solve_lq(periodic_mathieu{}, pb), direct = solve_lq(mathieu{}, pb);
+    ASSERT_EQ(composed.summary.status, primer::solve::status::optimal);
+    EXPECT_TRUE(near(composed.cost, direct.cost, 1e-10)) << composed.cost << " vs " << direct.cost;
+    // The check propagation (one integration over the whole span) meets the composed solution's target.
+    EXPECT_LT(composed.terminal_residual, 1e-9);
+  }
+}
+
 TEST(LinearQuadratic, BadInputNamesTheFieldTheRangeAndTheValue) {
   using primer::test::input_error_message;
   auto pb = fixed_end(0.0, 1.0, {0, 0}, {1, 0});

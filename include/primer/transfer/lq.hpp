@@ -30,7 +30,8 @@
 //
 // Models: anything with `static constexpr int state_dim, control_dim;` and
 // `a(double tau) -> Matrix<n, n>`, `b(double tau) -> Matrix<n, m>`; optionally
-// `transition(double t, double s) -> Matrix<n, n>` (Phi(t, s)).
+// `transition(double t, double s) -> Matrix<n, n>` (Phi(t, s)), or `period() -> double` (A and B
+// periodic: Phi and W composed from one period's, so the integration spans at most one period).
 #include <Eigen/Dense>
 #include <boost/math/quadrature/gauss.hpp>
 #include <chrono>
@@ -61,6 +62,14 @@ concept linear_model = requires(const M& m, double tau) {
 template <class M>
 concept closed_form_transition = linear_model<M> && requires(const M& m, double t, double s) {
   { m.transition(t, s) } -> std::convertible_to<matrix<M::state_dim, M::state_dim>>;
+};
+
+// A model whose coefficients A(tau), B(tau) repeat with period() (> 0), as eqs. 3.11-3.12 do with
+// 2 pi: over a duration T > period() the transition matrix and the Gramian are composed from one
+// period's (detail::integrate_periodic), so the integration never spans more than one period.
+template <class M>
+concept periodic_model = linear_model<M> && requires(const M& m) {
+  { m.period() } -> std::convertible_to<double>;
 };
 
 // Terminal conditions and data of one LQ problem.
@@ -205,6 +214,40 @@ bool integrate_transition(const Model& model, double tau0, double tauf, const od
   const matrix<n, n> g = Eigen::Map<const matrix<n, n>>(out.x.data() + n * n);
   w = 0.5 * (g + g.transpose());
   return out.status == ode::status::completed;
+}
+
+// Phi(tauf, tau0) and W(tauf) of a periodic model for T = tauf - tau0 = k P + r (P the period,
+// k >= 1, 0 <= r < P): (Phi_r, W_r) over [tau0, tau0 + r] and (Phi_s, W_s) over [tau0 + r, tau0 + P]
+// by integration, the period's M = Phi_s Phi_r and W_1 = Phi_s W_r Phi_s^T + W_s, then, because
+// Phi(t + P, s + P) = Phi(t, s),
+//     Phi = Phi_r M^k,   W = Phi_r W_k Phi_r^T + W_r,   W_j = M W_{j-1} M^T + W_1, W_0 = 0
+// (the Gramian of j whole periods from tau0). Falls back to one integration when T <= P.
+template <periodic_model Model>
+bool integrate_periodic(const Model& model, double tau0, double tauf, const ode::options& opt,
+                        matrix<Model::state_dim, Model::state_dim>& phi,
+                        matrix<Model::state_dim, Model::state_dim>& w) {
+  constexpr int n = Model::state_dim;
+  using mat = matrix<n, n>;
+  const double P = model.period();
+  const double T = tauf - tau0;
+  if (!(P > 0.0) || !(T > P)) return integrate_transition(model, tau0, tauf, opt, phi, w);
+  const int k = static_cast<int>(std::floor(T / P));
+  const double r = T - k * P;
+  mat phi_r = mat::Identity(), w_r = mat::Zero(), phi_s, w_s;
+  bool ok = true;
+  if (r > 0.0) ok = integrate_transition(model, tau0, tau0 + r, opt, phi_r, w_r);
+  ok = integrate_transition(model, tau0 + r, tau0 + P, opt, phi_s, w_s) && ok;
+  const mat m = phi_s * phi_r;
+  const mat w1 = phi_s * w_r * phi_s.transpose() + w_s;
+  mat mk = mat::Identity(), wk = mat::Zero();
+  for (int j = 0; j < k; ++j) {
+    wk = m * wk * m.transpose() + w1;
+    mk = m * mk;
+  }
+  phi = phi_r * mk;
+  const mat g = phi_r * wk * phi_r.transpose() + w_r;
+  w = 0.5 * (g + g.transpose());
+  return ok;
 }
 
 // Composite 20-point Gauss-Legendre over [a, b] in `panels` equal panels: add(s, weight) for
@@ -417,8 +460,12 @@ lq_core<Model::state_dim> solve_lq_core(const Model& model, const lq_problem<Mod
     core.phi = model.transition(tauf, pb.tau0);
     detail::quadrature_gramian(model, pb.tau0, tauf, opt.quadrature_panels_per_unit, core.gramian);
   } else {
-    core.integration_ok =
-        detail::integrate_transition(model, pb.tau0, tauf, opt.integration, core.phi, core.gramian);
+    if constexpr (periodic_model<Model>)
+      core.integration_ok =
+          detail::integrate_periodic(model, pb.tau0, tauf, opt.integration, core.phi, core.gramian);
+    else
+      core.integration_ok =
+          detail::integrate_transition(model, pb.tau0, tauf, opt.integration, core.phi, core.gramian);
   }
   detail::solve_from_transition(
       pb, opt, "the integration of the transition matrix and the Gramian failed", core);

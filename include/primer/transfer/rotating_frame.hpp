@@ -47,6 +47,8 @@ struct rotating_frame_in_plane {
     m(3, 1) = 1.0;
     return m;
   }
+  // The coefficients are 2 pi-periodic in tau (lq.hpp's periodic_model).
+  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
 };
 
 // Eq. 3.12: out-of-plane motion, x = (x5, x6), u = u3.
@@ -61,6 +63,7 @@ struct rotating_frame_out_of_plane {
     return m;
   }
   [[nodiscard]] matrix<2, 1> b(double) const { return {0.0, 1.0}; }
+  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
 };
 
 // One transfer of the seed's chapter 3 in its own parameters.
