@@ -10,6 +10,7 @@
 #include "primer/error.hpp"
 #include "primer/ode/integrator.hpp"
 #include "primer/solve/continuation.hpp"
+#include "primer/solve/lti.hpp"
 #include "primer/solve/optimal_control.hpp"
 #include "primer/solve/shooting.hpp"
 
@@ -69,14 +70,15 @@ void read_extremal(const Shooter& fin, const Eigen::VectorXd& y, ltv_outcome<Mod
 }
 
 // Shooting on the time-varying problem from the constant-rate costate p0_guess (exact at blend 0),
-// directly at blend 1 and, failing that, by the homotopy in the blend. time_weight 1 with
+// directly at blend 1 and, failing that (and `homotopy`), by the homotopy in the blend. time_weight 1 with
 // free_time: time-optimal, T the starting value; otherwise T fixed. Without a guess the engine's
 // own path (linear guess, homotopies) is used.
 template <class Model>
 ltv_outcome<Model> shoot_time_varying(elliptic_plant plant, const Eigen::Matrix<double, Model::state_dim, 1>& x0,
                                       const std::array<pmp::scalar_law, Model::control_dim>& laws, bool free_time,
                                       double T,
-                                      const std::optional<Eigen::Matrix<double, Model::state_dim, 1>>& p0_guess) {
+                                      const std::optional<Eigen::Matrix<double, Model::state_dim, 1>>& p0_guess,
+                                      bool homotopy = true) {
   constexpr int n = Model::state_dim, m = Model::control_dim;
   using set_type = pmp::box_set<m>;
   using system = pmp::extremal_system<Model, set_type>;
@@ -117,7 +119,10 @@ ltv_outcome<Model> shoot_time_varying(elliptic_plant plant, const Eigen::Matrix<
     const auto direct = solve_at(1.0, make(1.0).complete_guess(*p0_guess, {}, T));
     if (converged(direct)) {
       y = direct.y;
-      path = "shooting from the constant-rate solution";
+      path = homotopy ? "shooting from the constant-rate solution" : "shooting";
+    } else if (!homotopy) {
+      return finish(solve::status::not_converged, "the shooting from the guess did not converge (" +
+                                                      std::string(solve::to_string(direct.status)) + ")");
     } else {
       const auto base = solve_at(0.0, make(0.0).complete_guess(*p0_guess, {}, T));
       if (!converged(base))
@@ -283,6 +288,24 @@ bool settle_fixed_time(Solution& s, const Solution& fastest, double T, bool& at_
   return false;
 }
 
+// The roll/yaw rows of the body's own linearisation at tau = 0 with the rate frozen (linearise(),
+// the Jacobian): on a circular orbit the time-varying plant itself (constant coefficients), on an
+// elliptic one the start nearest to it for a general inertia.
+solve::lti_model<4, 2> frozen_roll_yaw(const elliptic_plant& plant) {
+  const linear_plant lin = linearise(plant.body, 0.0);
+  solve::lti_model<4, 2> m;
+  m.a = lin.a.topLeftCorner<4, 4>();
+  m.b = lin.b.topLeftCorner<4, 2>();
+  return m;
+}
+
+// A body other than the sphere of eqs. (1.9)-(1.10): its frozen linearisation is a better start
+// than the constant-rate sphere's solution.
+bool general_body(const elliptic_plant& plant) {
+  return plant.blend == 1.0 &&
+         (plant.body.inertia_b != 1.0 || plant.body.inertia_c != 1.0 || plant.body.gravity_gradient);
+}
+
 // The pitch needs no shooting when its costate is that of eq. (1.10): no gravity-gradient term.
 bool pitch_is_forced_double_integrator(const elliptic_plant& plant) {
   return !plant.body.gravity_gradient || plant.body.inertia_b == 1.0;
@@ -367,6 +390,21 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_time_optimal(const elliptic_plant& 
     return out;
   }
   out.constant_rate_miss = elliptic_roll_yaw_apply(plant, x0, out.constant_rate.arcs).norm();
+  // A general body: first from the optimum of its frozen linearisation (matrix-exponential
+  // switching-time Newton; on a circular orbit the shooting then only re-verifies it on the
+  // time-varying plant), where the blend homotopy from the sphere can stop short.
+  if (general_body(plant)) {
+    const auto frozen = roll_yaw_time_optimal(frozen_roll_yaw(plant), x0, out.constant_rate.arcs);
+    if (frozen.summary.status == solve::status::optimal) {
+      const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, detail::bang_bang_laws(), true,
+                                                           frozen.settling_time, frozen.costate0, false);
+      if (r.summary.status == solve::status::optimal) {
+        out.exact = roll_yaw_of(r, plant, x0, false);
+        out.exact.summary.reason = "from the frozen linearisation's optimum: " + out.exact.summary.reason;
+        return out;
+      }
+    }
+  }
   const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, detail::bang_bang_laws(), true,
                                                        out.constant_rate.settling_time,
                                                        out.constant_rate.costate0);
@@ -398,6 +436,25 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& 
   if (settle_fixed_time(s, fastest, T, at_minimum)) {
     if (at_minimum) s.mode = fuel_optimal_mode_label(s.arcs);
     return out;
+  }
+  if (general_body(plant)) {
+    const auto frozen = roll_yaw_fuel_optimal(frozen_roll_yaw(plant), x0, T,
+                                              out.constant_rate.summary.status == solve::status::optimal
+                                                  ? out.constant_rate.arcs
+                                                  : std::vector<jets_arc>{},
+                                              fastest.arcs);
+    if (frozen.summary.status == solve::status::optimal && !frozen.singular) {
+      const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, frozen.costate0,
+                                                           false);
+      if (r.summary.status == solve::status::optimal) {
+        const double Tmin = s.min_settling_time;
+        s = roll_yaw_of(r, plant, x0, true);
+        s.settling_time = T;
+        s.min_settling_time = Tmin;
+        s.summary.reason = "from the frozen linearisation's optimum: " + s.summary.reason;
+        return out;
+      }
+    }
   }
   // A singular constant-rate optimum (|p2| = |p4| = 1) is no start for the bang-off-bang shooting.
   std::optional<Eigen::Vector4d> guess;

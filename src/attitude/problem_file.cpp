@@ -393,30 +393,51 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
     closed_loop_fields(r, res, o.sample_period, false);
     return r;
   }
-  // The linear optimum, both subsystems.
-  std::vector<jet_arc> arcs;
-  std::string mode;
-  double settling = 0.0;
-  if (o.crit == "time") {
-    const auto lin = linear_time_optimal_control(x0, o.c);
-    r.summary = lin.summary;
-    arcs = lin.arcs;
-    settling = lin.settling_time;
+  // The linear optimum, both subsystems. loop_model linearised (the default): of the body's own
+  // linearisation (the Jacobian of eq. 1.6 at rest on its orbit: general inertia, gravity gradient,
+  // and on an elliptic orbit the time-varying rate and the pitch forcing -c'), solved exactly by
+  // the time-varying solvers of section 1.7 (elliptic.hpp). spherical, or a body whose
+  // linearisation is eqs. (1.9)-(1.10) (A = B = C, no gravity gradient, circular orbit): the seed's
+  // eqs. (1.9)-(1.10) at the rate c, by the closed-form solvers.
+  const bool seed_model = o.loop_model == "spherical" ||
+                          (o.body.inertia_b == 1.0 && o.body.inertia_c == 1.0 && !o.body.gravity_gradient &&
+                           o.body.orbit.eccentricity == 0.0);
+  r.fields["loop_model"] = o.loop_model;
+  const bool fuel_problem = o.crit == "fuel";
+  const Eigen::Vector4d x_ry = x0.head<4>();
+  const Eigen::Vector2d x_p = x0.tail<2>();
+  roll_yaw_solution ry;
+  pitch_solution p;
+  if (seed_model) {
+    ry = fuel_problem ? roll_yaw_fuel_optimal(x_ry, o.c, o.T) : roll_yaw_time_optimal(x_ry, o.c);
+    p = fuel_problem ? pitch_fuel_optimal(x0(4), x0(5), o.T) : pitch_time_optimal(x0(4), x0(5));
   } else {
-    const auto ry = roll_yaw_fuel_optimal(x0.head<4>(), o.c, o.T);
-    const auto p = pitch_fuel_optimal(x0(4), x0(5), o.T);
-    r.summary = ry.summary.status != solve::status::optimal || p.summary.status == solve::status::optimal
-                    ? ry.summary
-                    : p.summary;
-    if (ry.summary.status == solve::status::optimal && p.summary.status == solve::status::optimal) {
-      r.summary.max_condition_violation = std::max(ry.summary.max_condition_violation, p.summary.max_condition_violation);
-      r.summary.reason = "roll/yaw: " + ry.summary.reason + "; pitch: " + p.summary.reason;
-    }
-    arcs = merge_arcs(ry.arcs, p.arcs);
-    mode = ry.mode + " / " + p.mode;
-    settling = o.T;
-    r.fields["T"] = o.T;
+    elliptic_plant plant;
+    plant.body = o.body;
+    plant.kind = linearisation::jacobian;
+    auto at_rest = [](auto s) {
+      s.summary.status = solve::status::optimal;
+      s.summary.reason = "at rest";
+      return s;
+    };
+    // A time-optimal axis at rest has settled at tau = 0 (the origin of its unforced linearisation).
+    const bool forced = o.body.orbit.eccentricity != 0.0;
+    ry = !fuel_problem && x_ry.isZero(0.0) ? at_rest(roll_yaw_solution{})
+         : fuel_problem                   ? elliptic_roll_yaw_fuel_optimal(plant, x_ry, o.T).exact
+                                          : elliptic_roll_yaw_time_optimal(plant, x_ry).exact;
+    p = !fuel_problem && !forced && x_p.isZero(0.0) ? at_rest(pitch_solution{})
+        : fuel_problem                            ? elliptic_pitch_fuel_optimal(plant, x_p, o.T).exact
+                                                  : elliptic_pitch_time_optimal(plant, x_p).exact;
   }
+  r.summary = combine_axes(ry.summary, p.summary);
+  if (fuel_problem) {
+    r.fields["T"] = o.T;
+    const double minimum = std::max(ry.min_settling_time, p.min_settling_time);
+    if (r.summary.status == solve::status::infeasible && minimum > 0.0) r.fields["min_settling_time"] = minimum;
+  }
+  const std::vector<jet_arc> arcs = merge_arcs(ry.arcs, p.arcs);
+  const std::string mode = ry.mode.empty() && p.mode.empty() ? "" : ry.mode + " / " + p.mode;
+  const double settling = fuel_problem ? o.T : std::max(ry.settling_time, p.settling_time);
   if (r.summary.status != solve::status::optimal) {
     r.cost = std::numeric_limits<double>::quiet_NaN();
     return r;
@@ -600,7 +621,6 @@ io::report solve_file(const io::json& doc) {
     o.plant = keys.choice("plant", {"linear", "nonlinear"}, "linear");
     o.loop = keys.choice("loop", {"open", "closed"}, "open");
     o.sample_period = keys.number("sample_period", 1e-4, 100.0, 0.05);
-    only("loop_model", o.loop == "closed", "loop: closed (the linear model the closed loop re-solves)");
     if (keys.has("loop_model")) o.loop_model = keys.choice("loop_model", {"linearised", "spherical"}, "linearised");
     if (meth != "closed_form" || model != "exact")
       throw input_error("method", "attitude: axes: all uses the exact linear solvers (method: closed_form, "

@@ -258,6 +258,36 @@ TEST(EllipticRollYaw, FuelOptimalAgreesWithTheTranscription) {
   }
 }
 
+// A general body (B/A = 1.2, C/A = 0.9) from Fig. 1.14's roll/yaw state: the blend homotopy from
+// the sphere stops at blend 0.15 here (the failure before the frozen-linearisation start), so the
+// shooting starts from the optimum of the body's frozen linearisation. On the circular orbit and on
+// an elliptic one (Kepler, e = 0.05) the time and fuel optima are certified, reach the origin of
+// the time-varying plant, and the fuel is bracketed by the GLPK transcription of linearise().
+TEST(EllipticRollYaw, GeneralBodyIsSolvedFromItsFrozenLinearisation) {
+  const vec4 x0(0.103, 0.0, 0.100, 0.0);
+  for (double e : {0.0, 0.05}) {
+    auto p = plant_of(e == 0.0 ? att::orbit_rate_model::circular : att::orbit_rate_model::kepler, e, 0.7, 0.1,
+                      att::linearisation::jacobian);
+    p.body.inertia_b = 1.2;
+    p.body.inertia_c = 0.9;
+    const auto t = att::elliptic_roll_yaw_time_optimal(p, x0);
+    ASSERT_EQ(t.exact.summary.status, status::optimal) << "e = " << e << ": " << t.exact.summary.reason;
+    EXPECT_LE(att::elliptic_roll_yaw_apply(p, x0, t.exact.arcs).norm(), 1e-10);
+    EXPECT_LE(t.exact.summary.max_condition_violation, 1e-10);
+    const double T = 1.0;
+    ASSERT_GT(T, t.exact.settling_time);
+    const auto f = att::elliptic_roll_yaw_fuel_optimal(p, x0, T);
+    ASSERT_EQ(f.exact.summary.status, status::optimal) << "e = " << e << ": " << f.exact.summary.reason;
+    EXPECT_LE(att::elliptic_roll_yaw_apply(p, x0, f.exact.arcs).norm(), 1e-10);
+    EXPECT_LE(f.exact.summary.max_condition_violation, 1e-10);
+    // 2000 cells: at 1000 GLPK's optimum for e = 0.05 is 0.532 against 0.512099 at 2000 and 4000.
+    const auto lp = fuel_lp(roll_yaw_block(p), x0, T, 2000);
+    ASSERT_TRUE(lp.has_value());
+    EXPECT_LE(f.exact.fuel, *lp + 1e-9);
+    EXPECT_GE(f.exact.fuel, *lp - 1e-4 * *lp) << "LP " << *lp;
+  }
+}
+
 TEST(EllipticRollYaw, BelowTheMinimumSettlingTimeIsInfeasible) {
   const auto p = plant_of(att::orbit_rate_model::seed, 0.1, 5.0);
   const vec4 x0(0.1, 0.0, -0.05, 0.02);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "primer/attitude/nonlinear.hpp"
 #include "support/cli.hpp"
 #include "support/tolerance.hpp"
 
@@ -218,7 +219,7 @@ TEST(Cli, WheelsOnTheNonlinearPlant) {
   EXPECT_EQ(field(example("wheels_all_energy_closed_loop.yaml") + " --set sample_period=0"), "sample_period");
   EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set eccentricity=0.1"), "eccentricity");
   EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set gyroscopic_coupling=true"), "gyroscopic_coupling");
-  EXPECT_EQ(field(example("all_time_nonlinear.yaml") + " --set loop_model=spherical"), "loop_model");
+  EXPECT_EQ(field(example("wheels_all_nonlinear.yaml") + " --set loop_model=spherical"), "loop_model");
   // Closed loop: within 1e-6 of the origin, later than the open loop by less than its miss costs.
   const auto cl = run("solve " + example("wheels_all_closed_loop.yaml") + " --json");
   ASSERT_EQ(cl.code, 0) << cl.out;
@@ -337,3 +338,54 @@ TEST(Cli, HelpAndVersion) {
 }
 
 }  // namespace
+
+// All three axes open loop with a general inertia: the control applied is the optimum of the
+// body's own linearisation (loop_model linearised, the default), so on the linearised plant it
+// reaches the origin; the seed's A = B = C optimum (loop_model: spherical) does not. The settling
+// time and the fuel are those of the independent matrix-exponential solvers of the same
+// linearisation (linear_time_optimal_control / linear_fuel_optimal_control, switching-time Newton
+// on exp(A t)), the CLI's from the time-varying shooting of section 1.7 (elliptic.hpp).
+TEST(Cli, OpenLoopAppliesTheOptimumOfTheBodysOwnLinearisation) {
+  using namespace primer::attitude;
+  rigid_body body;
+  body.inertia_b = 1.2;
+  body.inertia_c = 0.9;
+  body.orbit.c = 0.1;
+  const std::string inertia = " --set inertia=[1,1.2,0.9] --set plant=linear --json";
+  auto solve = [&](const std::string& file, const std::string& extra) {
+    const auto r = run("solve " + example(file.c_str()) + inertia + extra);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(r.out);
+  };
+  const auto t = solve("all_time_nonlinear.yaml", "");
+  EXPECT_EQ(t["status"], "optimal");
+  EXPECT_LT(t["terminal_miss"].get<double>(), 1e-9);
+  const vec6 x0t = (vec6() << 0.087, 0.0, 0.099, 0.0, 0.090, 0.0).finished();
+  const auto lt = linear_time_optimal_control(body, x0t, 0.0);
+  ASSERT_EQ(lt.summary.status, primer::solve::status::optimal);
+  EXPECT_NEAR(t["settling_time"].get<double>(), lt.settling_time, 1e-9);
+  const auto ts = solve("all_time_nonlinear.yaml", " --set loop_model=spherical");
+  EXPECT_GT(ts["terminal_miss"].get<double>(), 1e-3);  // the A = B = C optimum misses this body
+
+  const auto f = solve("all_fuel_nonlinear.yaml", "");
+  EXPECT_EQ(f["status"], "optimal");
+  EXPECT_LT(f["terminal_miss"].get<double>(), 1e-9);
+  const vec6 x0f = (vec6() << 0.103, 0.0, 0.100, 0.0, 0.100, 0.0).finished();
+  const auto lf = linear_fuel_optimal_control(body, x0f, 0.0, 1.0);
+  ASSERT_EQ(lf.summary.status, primer::solve::status::optimal);
+  EXPECT_NEAR(f["fuel"].get<double>(), lf.fuel, 1e-8);
+  EXPECT_GT(solve("all_fuel_nonlinear.yaml", " --set loop_model=spherical")["terminal_miss"].get<double>(), 1e-3);
+
+  // On an elliptic orbit the linearisation is time-varying (the pitch forced by -c'): the fuel
+  // optimum over T still ends at the origin of the linearised plant.
+  const auto fe = solve("all_fuel_nonlinear.yaml", " --set eccentricity=0.05");
+  EXPECT_EQ(fe["status"], "optimal");
+  EXPECT_LT(fe["terminal_miss"].get<double>(), 1e-9);
+
+  // T below the body's minimum settling time: infeasible with the minimum stated.
+  const auto short_T = run("solve " + example("all_fuel_nonlinear.yaml") + inertia + " --set T=0.3");
+  EXPECT_EQ(short_T.code, 3) << short_T.out;
+  const auto js = nlohmann::json::parse(short_T.out);
+  EXPECT_EQ(js["status"], "infeasible");
+  EXPECT_GT(js["min_settling_time"].get<double>(), 0.3);
+}
