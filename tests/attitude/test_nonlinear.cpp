@@ -981,3 +981,54 @@ TEST(GeneralLinearModel, FuelOptimalCertifiesOnRandomStatesAndBodies) {
 }
 
 }  // namespace
+
+namespace {
+
+// Bodies with two equal principal moments (B = C, C = A or A = B, the third different), with and
+// without the gravity gradient, from random states: the general fuel solve certifies (1e-10),
+// reaches the origin of the linearised plant, and is never above the GLPK transcription of the
+// same block (400 cells) nor more than 0.1 % below it. For B = C the roll/yaw matrix of the
+// linearisation has det A = 0 as the sphere's has, so a singular optimum is possible there.
+TEST(GeneralLinearModel, FuelOptimalForBodiesWithTwoEqualMoments) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> ua(-0.15, 0.15), ur(-0.05, 0.05);
+  const std::array<std::pair<double, double>, 3> ratios{{{1.3, 1.3}, {0.8, 1.0}, {1.0, 0.7}}};
+  int cases = 0;
+  for (const auto& [b, c] : ratios)
+    for (bool gg : {false, true}) {
+      att::rigid_body body;
+      body.inertia_b = b;
+      body.inertia_c = c;
+      body.gravity_gradient = gg;
+      body.orbit.c = 0.1;
+      vec6 x0;
+      x0 << ua(rng), ur(rng), ua(rng), ur(rng), ua(rng), ur(rng);
+      const double T = 1.4 * att::linear_time_optimal_control(body, x0, 0.0).settling_time;
+      int fallbacks = 0;
+      const auto sol = att::linear_fuel_optimal_control(body, x0, 0.0, T, &fallbacks);
+      const std::string label = "B/A " + std::to_string(b) + " C/A " + std::to_string(c) + (gg ? " gg" : "");
+      ASSERT_EQ(sol.summary.status, primer::solve::status::optimal) << label << ": " << sol.summary.reason;
+      EXPECT_EQ(fallbacks, 0) << label;
+      EXPECT_LE(sol.summary.max_condition_violation, 1e-10) << label;
+      EXPECT_LE(sol.summary.switching_residual, 1e-10) << label;
+      att::plant_options po;
+      po.model = att::plant_model::linearised;
+      po.integration = tight();
+      EXPECT_LT(att::apply_open_loop(body, x0, sol.arcs, po).miss, 1e-9) << label;
+      const auto [ry_model, p_model] = blocks(body);
+      const Eigen::Vector2d fuel = axis_fuels(sol.arcs);
+      const Eigen::Vector4d x_ry = x0.head<4>();
+      const Eigen::Vector2d x_p = x0.tail<2>();
+      const auto lp_ry = block_lp_fuel<4, 2>(ry_model.a, ry_model.b, x_ry, T, 400);
+      const auto lp_p = block_lp_fuel<2, 1>(p_model.a, p_model.b, x_p, T, 400);
+      ASSERT_TRUE(lp_ry && lp_p) << label;
+      EXPECT_GT(*lp_ry, fuel(0) - 1e-9) << label;
+      EXPECT_LT(*lp_ry, fuel(0) * (1.0 + 1e-3)) << label;
+      EXPECT_GT(*lp_p, fuel(1) - 1e-9) << label;
+      EXPECT_LT(*lp_p, fuel(1) * (1.0 + 1e-3)) << label;
+      ++cases;
+    }
+  EXPECT_EQ(cases, 6);
+}
+
+}  // namespace
