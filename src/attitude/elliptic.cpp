@@ -70,7 +70,7 @@ void read_extremal(const Shooter& fin, const Eigen::VectorXd& y, ltv_outcome<Mod
 }
 
 // Shooting on the time-varying problem from the constant-rate costate p0_guess (exact at blend 0),
-// directly at blend 1 and, failing that (and `homotopy`), by the homotopy in the blend. time_weight 1 with
+// directly at blend 1 and, failing that, by the homotopy in the blend (`guess_name` names the guess). time_weight 1 with
 // free_time: time-optimal, T the starting value; otherwise T fixed. Without a guess the engine's
 // own path (linear guess, homotopies) is used.
 template <class Model>
@@ -78,7 +78,7 @@ ltv_outcome<Model> shoot_time_varying(elliptic_plant plant, const Eigen::Matrix<
                                       const std::array<pmp::scalar_law, Model::control_dim>& laws, bool free_time,
                                       double T,
                                       const std::optional<Eigen::Matrix<double, Model::state_dim, 1>>& p0_guess,
-                                      bool homotopy = true) {
+                                      const std::string& guess_name = "the constant-rate solution") {
   constexpr int n = Model::state_dim, m = Model::control_dim;
   using set_type = pmp::box_set<m>;
   using system = pmp::extremal_system<Model, set_type>;
@@ -119,24 +119,21 @@ ltv_outcome<Model> shoot_time_varying(elliptic_plant plant, const Eigen::Matrix<
     const auto direct = solve_at(1.0, make(1.0).complete_guess(*p0_guess, {}, T));
     if (converged(direct)) {
       y = direct.y;
-      path = homotopy ? "shooting from the constant-rate solution" : "shooting";
-    } else if (!homotopy) {
-      return finish(solve::status::not_converged, "the shooting from the guess did not converge (" +
-                                                      std::string(solve::to_string(direct.status)) + ")");
+      path = "shooting from " + guess_name;
     } else {
       const auto base = solve_at(0.0, make(0.0).complete_guess(*p0_guess, {}, T));
       if (!converged(base))
         return finish(solve::status::not_converged,
-                      "the constant-rate solution does not start the homotopy (blend 0: " +
+                      guess_name + " does not start the homotopy (blend 0: " +
                           std::string(solve::to_string(base.status)) + ")");
       const auto path_result = solve::continue_path(solve_at, 0.0, 1.0, base.y);
       s.continuation_steps = path_result.steps;
       if (!path_result.success)
         return finish(solve::status::not_converged,
-                      "the homotopy from the constant-rate plant stopped at blend = " +
+                      "the homotopy from " + guess_name + " stopped at blend = " +
                           format_number(path_result.lambda));
       y = path_result.y;
-      path = "homotopy in the blend from the constant-rate solution (" + std::to_string(path_result.steps) +
+      path = "homotopy in the blend from " + guess_name + " (" + std::to_string(path_result.steps) +
              " steps)";
     }
   } else {
@@ -306,6 +303,14 @@ bool general_body(const elliptic_plant& plant) {
          (plant.body.inertia_b != 1.0 || plant.body.inertia_c != 1.0 || plant.body.gravity_gradient);
 }
 
+constexpr const char* frozen_start = "the frozen linearisation's optimum";
+
+// The plant with its inertia held through the blend homotopy: blend 0 is the frozen linearisation.
+elliptic_plant held_inertia(elliptic_plant plant) {
+  plant.blend_inertia = false;
+  return plant;
+}
+
 // The pitch needs no shooting when its costate is that of eq. (1.10): no gravity-gradient term.
 bool pitch_is_forced_double_integrator(const elliptic_plant& plant) {
   return !plant.body.gravity_gradient || plant.body.inertia_b == 1.0;
@@ -344,6 +349,14 @@ std::optional<double> forced_pitch_min_time(const elliptic_plant& plant, const E
 }
 
 }  // namespace
+
+elliptic_plant plant_from(const rigid_body& body, double tau) {
+  elliptic_plant plant;
+  plant.body = body;
+  plant.body.orbit.perigee_time = body.orbit.perigee_time - tau;
+  plant.kind = linearisation::jacobian;
+  return plant;
+}
 
 double orbit_rate_integral(const orbit_motion& o, double T) {
   const double c = o.c, e = o.eccentricity, tp = o.perigee_time;
@@ -392,15 +405,15 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_time_optimal(const elliptic_plant& 
   out.constant_rate_miss = elliptic_roll_yaw_apply(plant, x0, out.constant_rate.arcs).norm();
   // A general body: first from the optimum of its frozen linearisation (matrix-exponential
   // switching-time Newton; on a circular orbit the shooting then only re-verifies it on the
-  // time-varying plant), where the blend homotopy from the sphere can stop short.
+  // time-varying plant), directly or by the homotopy in the rate with the inertia held, where the
+  // blend homotopy from the sphere can stop short.
   if (general_body(plant)) {
     const auto frozen = roll_yaw_time_optimal(frozen_roll_yaw(plant), x0, out.constant_rate.arcs);
     if (frozen.summary.status == solve::status::optimal) {
-      const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, detail::bang_bang_laws(), true,
-                                                           frozen.settling_time, frozen.costate0, false);
+      const auto r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, detail::bang_bang_laws(), true,
+                                                           frozen.settling_time, frozen.costate0, frozen_start);
       if (r.summary.status == solve::status::optimal) {
         out.exact = roll_yaw_of(r, plant, x0, false);
-        out.exact.summary.reason = "from the frozen linearisation's optimum: " + out.exact.summary.reason;
         return out;
       }
     }
@@ -444,14 +457,13 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& 
                                                   : std::vector<jets_arc>{},
                                               fastest.arcs);
     if (frozen.summary.status == solve::status::optimal && !frozen.singular) {
-      const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, frozen.costate0,
-                                                           false);
+      const auto r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, roll_yaw_on_off, false, T,
+                                                           frozen.costate0, frozen_start);
       if (r.summary.status == solve::status::optimal) {
         const double Tmin = s.min_settling_time;
         s = roll_yaw_of(r, plant, x0, true);
         s.settling_time = T;
         s.min_settling_time = Tmin;
-        s.summary.reason = "from the frozen linearisation's optimum: " + s.summary.reason;
         return out;
       }
     }

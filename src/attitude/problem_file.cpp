@@ -412,9 +412,7 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
     ry = fuel_problem ? roll_yaw_fuel_optimal(x_ry, o.c, o.T) : roll_yaw_time_optimal(x_ry, o.c);
     p = fuel_problem ? pitch_fuel_optimal(x0(4), x0(5), o.T) : pitch_time_optimal(x0(4), x0(5));
   } else {
-    elliptic_plant plant;
-    plant.body = o.body;
-    plant.kind = linearisation::jacobian;
+    const elliptic_plant plant = plant_from(o.body, 0.0);
     auto at_rest = [](auto s) {
       s.summary.status = solve::status::optimal;
       s.summary.reason = "at rest";

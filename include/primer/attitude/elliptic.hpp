@@ -24,7 +24,11 @@
 // (blend = 0, where that solution is exact) to the time-varying plant (blend = 1):
 //     c_blend = (1 - blend) c(0) + blend c(tau),   c'_blend = blend c'(tau),
 //     B/A, C/A = 1 + blend (B/A - 1), 1 + blend (C/A - 1),
-//     G_blend = (1 - blend) c(0)^2 + blend G(tau)   (G = t_m^2 mu / r^3, gravity gradient only).
+//     G_blend = (1 - blend) G(0) + blend G(tau)   (G = t_m^2 mu / r^3, gravity gradient only).
+// A general body (inertia or gravity gradient) is first started from the optimum of its own
+// linearisation frozen at tau = 0 (matrix-exponential Newton), by shooting directly and then by
+// the same homotopy with the inertia held (blend_inertia false: blend 0 is that frozen plant
+// exactly); the homotopy from the sphere is the last resort.
 // The orbit's rate is the seed's eq. (1.36) or the exact Kepler rate (nonlinear.hpp); the inertia
 // may be general and the gravity gradient on: the coefficients are those of linearise() in
 // nonlinear.hpp (`kind` seed: eq. (1.7) as printed, with its Omega' terms; jacobian: the Jacobian
@@ -94,21 +98,29 @@ struct elliptic_plant {
   rigid_body body;                               // inertia, gravity gradient, orbit (rate model, e, tau_p)
   linearisation kind = linearisation::seed;      // eq. (1.7) as printed, or the Jacobian
   double blend = 1.0;
+  bool blend_inertia = true;  // false: the inertia ratios are the body's at every blend
 
   // Throws primer::input_error naming the field.
   void validate() const;
   [[nodiscard]] double departure_rate() const { return body.orbit.at(0.0).rate; }  // c(0)
-  [[nodiscard]] double inertia_b() const { return 1.0 + blend * (body.inertia_b - 1.0); }
-  [[nodiscard]] double inertia_c() const { return 1.0 + blend * (body.inertia_c - 1.0); }
+  [[nodiscard]] double inertia_b() const {
+    return blend_inertia ? 1.0 + blend * (body.inertia_b - 1.0) : body.inertia_b;
+  }
+  [[nodiscard]] double inertia_c() const {
+    return blend_inertia ? 1.0 + blend * (body.inertia_c - 1.0) : body.inertia_c;
+  }
 
   template <class S>
   orbit_state<S> at(const S& tau) const {
     orbit_state<S> o = orbit_state_at(body.orbit, tau);
     if (blend == 1.0) return o;
-    const double c0 = departure_rate();
+    const orbit_point o0 = body.orbit.at(0.0);
+    const double c0 = o0.rate;
     o.rate = (1.0 - blend) * c0 + blend * o.rate;
     o.rate_derivative = blend * o.rate_derivative;
-    o.gravity = (1.0 - blend) * c0 * c0 + blend * o.gravity;
+    // G(0): at blend 0 with the inertia held this is linearise(body, 0) (on the sphere, blend 0
+    // with the inertia blended, the gravity-gradient terms vanish whatever G is).
+    o.gravity = (1.0 - blend) * o0.gravity + blend * o.gravity;
     return o;
   }
 };
@@ -189,6 +201,10 @@ elliptic_pitch_solution elliptic_pitch_time_optimal(const elliptic_plant& plant,
                                                     method m = method::closed_form);
 elliptic_pitch_solution elliptic_pitch_fuel_optimal(const elliptic_plant& plant, const Eigen::Vector2d& x0,
                                                     double T, method m = method::closed_form);
+
+// The body's own linearisation (linearise(), the Jacobian) on its orbit with the time origin moved
+// to tau (perigee_time - tau): the time-varying plant a problem starting at tau sees.
+elliptic_plant plant_from(const rigid_body& body, double tau);
 
 // int_0^T c dtau of the orbit's rate (blend 1): cbar T for a circular orbit, eq. (1.36) integrated,
 // or nu(T) - nu(0) (Kepler).
