@@ -141,6 +141,41 @@ Eigen::Vector3d hohmann_primer(double e, double k, double f) {
   return {p.lambda(polar::r), p.lambda(polar::u_r), p.lambda(polar::u_theta)};
 }
 
+// ---- the shape of a problem, shared with formulation_shooting.hpp -------------------------------
+
+vec5 orbit_point(double e, double k, double f, vec5* d_df) {
+  const double w = 1 + e * std::cos(f);
+  vec5 x;
+  x << k * k / w, 0.0, e * std::sin(f) / k, w / k, 1.0;
+  if (d_df) *d_df << k * k * e * std::sin(f) / (w * w), 0.0, e * std::cos(f) / k, -e * std::sin(f) / k, 0.0;
+  return x;
+}
+
+transfer_shape shape_of(const orbit_transfer_problem& pb) {
+  transfer_shape L;
+  L.fixed_point = pb.initial_state.has_value();
+  L.circle_departure = !L.fixed_point && pb.initial_orbit.is_circle();
+  L.departure_free = !L.fixed_point && !L.circle_departure;
+  L.circle_target = pb.target_orbit.is_circle();
+  L.angle_fixed = pb.polar_angle.has_value();
+  L.time_free = !pb.duration.has_value();
+  // A fixed point on a circle is, with the angle free, any point of that circle.
+  bool circular_point = false;
+  if (L.fixed_point) {
+    const departure_state& s = *pb.initial_state;
+    circular_point = std::abs(s.u_r) <= 1e-12 && std::abs(s.u_theta * std::sqrt(s.r) - 1) <= 1e-12;
+  }
+  L.burn_at_departure = L.time_free && !L.angle_fixed && (!L.fixed_point || circular_point);
+  return L;
+}
+
+orbit_spec departure_orbit(const orbit_transfer_problem& pb) {
+  if (!pb.initial_state) return pb.initial_orbit;
+  const departure_state& s = *pb.initial_state;
+  const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
+  return orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
+}
+
 // ---- the shooting problem ----------------------------------------------------------------------
 
 namespace {
@@ -160,55 +195,19 @@ struct no_terminal {
   }
 };
 
-// Position on an orbit of angular momentum k and eccentricity e at true anomaly f (theta = 0),
-// and its derivative in f: r = k^2 / (1 + e cos f), u_r = e sin f / k, u_theta = (1 + e cos f) / k.
-vec5 orbit_point(double e, double k, double f, vec5* d_df = nullptr) {
-  const double w = 1 + e * std::cos(f);
-  vec5 x;
-  x << k * k / w, 0.0, e * std::sin(f) / k, w / k, 1.0;
-  if (d_df) *d_df << k * k * e * std::sin(f) / (w * w), 0.0, e * std::cos(f) / k, -e * std::sin(f) / k, 0.0;
-  return x;
-}
-
-// What is free and what is fixed, and where each unknown sits in y.
-struct layout {
-  bool circle_departure = false;  // x(a) fixed by a circular initial orbit
-  bool fixed_point = false;       // x(a) fixed by initial_state
-  bool departure_free = false;    // f0 an unknown (elliptic initial orbit, point free)
-  bool circle_target = false;
-  bool angle_fixed = false;
-  bool time_free = false;
-  bool burn_at_departure = false;  // sigma(a) = l1 replaces H = 0 (see the header)
+// What is free and what is fixed (transfer_shape, orbit_transfer.hpp), and where each unknown
+// sits in y.
+struct layout : transfer_shape {
   int i_ptheta = -1, i_tf = -1, i_f0 = -1, size = 4;
 };
 
 layout layout_of(const orbit_transfer_problem& pb) {
   layout L;
-  L.fixed_point = pb.initial_state.has_value();
-  L.circle_departure = !L.fixed_point && pb.initial_orbit.is_circle();
-  L.departure_free = !L.fixed_point && !L.circle_departure;
-  L.circle_target = pb.target_orbit.is_circle();
-  L.angle_fixed = pb.polar_angle.has_value();
-  L.time_free = !pb.duration.has_value();
-  // A fixed point on a circle is, with the angle free, any point of that circle.
-  bool circular_point = false;
-  if (L.fixed_point) {
-    const departure_state& s = *pb.initial_state;
-    circular_point = std::abs(s.u_r) <= 1e-12 && std::abs(s.u_theta * std::sqrt(s.r) - 1) <= 1e-12;
-  }
-  L.burn_at_departure = L.time_free && !L.angle_fixed && (!L.fixed_point || circular_point);
+  static_cast<transfer_shape&>(L) = shape_of(pb);
   if (L.angle_fixed) L.i_ptheta = L.size++;
   if (L.time_free) L.i_tf = L.size++;
   if (L.departure_free) L.i_f0 = L.size++;
   return L;
-}
-
-// The departure orbit, or the osculating orbit of a fixed departure point.
-orbit_spec departure_orbit(const orbit_transfer_problem& pb) {
-  if (!pb.initial_state) return pb.initial_orbit;
-  const departure_state& s = *pb.initial_state;
-  const double q = 0.5 * (s.u_r * s.u_r + s.u_theta * s.u_theta) - 1 / s.r;
-  return orbit_spec::from_energy_momentum(q, std::min(s.r * s.u_theta, std::sqrt(-0.5 / q)));
 }
 
 // The running cost l1 |u| + (l2 / 2) |u|^2 of the magnitude law (pmp::scalar_law on [0, a]).

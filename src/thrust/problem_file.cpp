@@ -108,6 +108,7 @@ canonical_formulation canonical_of(const std::string& form) {
 // the trajectory table from F's points mapped to polar. Returns min Hbar_1 over the samples.
 double add_shot(io::report& r, const formulation_shot& s, double c) {
   r.fields["stages"] = s.stages;
+  r.fields["start"] = s.start;  // the start whose extremal is reported
   r.fields["switch_times"] = s.switch_times;
   const bool psi = s.formulation == canonical_formulation::psi_state;
   io::json checks = {{"boundary_residual", s.summary.residual_norm},
@@ -251,8 +252,43 @@ io::report max_radius_report(const io::json& doc, io::key_reader& keys, const st
   return r;
 }
 
-// Minimum fuel between circles shot in psi_state or orbital_linear (shoot_fuel names the field of
-// an uncovered case).
+// The input fields of an orbit-transfer report, whatever the formulation.
+io::json transfer_fields(const orbit_transfer_problem& pb, const std::string& criterion, const std::string& form,
+                         const std::string& throttle, const std::vector<std::string>& stages) {
+  auto orbit_json = [](const orbit_spec& o) {
+    return io::json{{"apocenter", o.alpha()}, {"pericenter", o.beta()}, {"energy", o.q()}, {"angular_momentum", o.k()}};
+  };
+  io::json f = {{"criterion", criterion},
+                {"objective", criterion == "energy" ? "minimise (1/2) int |u|^2 dt with |u| <= a (u the thrust over "
+                                                      "the reference weight)"
+                                                    : "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
+                {"formulation", form},
+                {"throttle", throttle},
+                {"a", pb.engine.a},
+                {"c", pb.engine.c},
+                {"target_orbit", orbit_json(pb.target_orbit)},
+                {"duration_given", pb.duration.has_value()},
+                {"polar_angle_given", pb.polar_angle.has_value()},
+                {"units", units},
+                {"stages", stages}};
+  if (pb.initial_state)
+    f["initial_state"] = {{"r", pb.initial_state->r}, {"theta", pb.initial_state->theta},
+                          {"u_r", pb.initial_state->u_r}, {"u_theta", pb.initial_state->u_theta}};
+  else
+    f["initial_orbit"] = orbit_json(pb.initial_orbit);
+  return f;
+}
+
+// A fixed departure state is drawn with its osculating orbit (bound: energy < 0).
+orbit_spec drawn_departure(const orbit_transfer_problem& pb) {
+  if (!pb.initial_state) return pb.initial_orbit;
+  const auto& d = *pb.initial_state;
+  const double q = 0.5 * (d.u_r * d.u_r + d.u_theta * d.u_theta) - 1.0 / d.r;
+  return q < 0.0 ? orbit_spec::from_energy_momentum(q, d.r * d.u_theta) : orbit_spec::circle(d.r);
+}
+
+// Minimum fuel shot in psi_state or orbital_linear (shoot_fuel names the field of an uncovered
+// case).
 io::report canonical_fuel_report(const orbit_transfer_problem& pb, const std::string& form) {
   const formulation_shot s = shoot_fuel(pb, canonical_of(form));
   io::report r;
@@ -260,18 +296,7 @@ io::report canonical_fuel_report(const orbit_transfer_problem& pb, const std::st
   r.summary = s.summary;
   const bool solved = s.summary.status == solve::status::optimal;
   r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
-  r.fields = {{"criterion", "fuel"},
-              {"objective", "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
-              {"formulation", form},
-              {"throttle", "bang_bang"},
-              {"a", pb.engine.a},
-              {"c", pb.engine.c},
-              {"initial_orbit", {{"apocenter", pb.initial_orbit.alpha()}, {"pericenter", pb.initial_orbit.beta()}}},
-              {"target_orbit", {{"apocenter", pb.target_orbit.alpha()}, {"pericenter", pb.target_orbit.beta()}}},
-              {"duration_given", false},
-              {"polar_angle_given", false},
-              {"units", units},
-              {"stages", s.stages}};
+  r.fields = transfer_fields(pb, "fuel", form, "bang_bang", s.stages);
   if (!solved) return r;
   add_shot(r, s, pb.engine.c);
   r.fields["final_mass"] = s.final_mass;
@@ -279,17 +304,12 @@ io::report canonical_fuel_report(const orbit_transfer_problem& pb, const std::st
   r.fields["final_radius"] = s.final_radius;
   r.fields["duration"] = s.duration;
   r.fields["polar_angle"] = s.polar_angle;
-  // Burns between the switches (the first starts at departure, the last ends at arrival).
-  std::vector<double> edges{0.0};
-  edges.insert(edges.end(), s.switch_times.begin(), s.switch_times.end());
-  edges.push_back(s.duration);
+  r.fields["departure_true_anomaly"] = s.departure_true_anomaly;
   io::json burns = io::json::array();
-  for (std::size_t k = 0; k + 1 < edges.size(); k += 2) {
-    const double m0 = polar_at(s, edges[k]).x(polar::mu), m1 = polar_at(s, edges[k + 1]).x(polar::mu);
-    burns.push_back({{"start", edges[k]}, {"end", edges[k + 1]}, {"delta_v", pb.engine.c * std::log(m1 / m0)}});
-  }
+  for (const auto& b : s.burns) burns.push_back({{"start", b.start}, {"end", b.end}, {"delta_v", b.delta_v}});
   r.fields["burns"] = burns;
-  r.plots = transfer_plots(pb.initial_orbit, 0.0, pb.target_orbit, 0.0);
+  r.plots = transfer_plots(drawn_departure(pb), pericentre_angle(polar_at(s, 0.0).x), pb.target_orbit,
+                           pericentre_angle(polar_at(s, s.duration).x));
   return r;
 }
 
@@ -346,27 +366,7 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
   r.summary = s.summary;
   const bool solved = s.summary.status == solve::status::optimal;
   r.cost = solved ? s.cost : std::numeric_limits<double>::quiet_NaN();
-  auto orbit_json = [](const orbit_spec& o) {
-    return io::json{{"apocenter", o.alpha()}, {"pericenter", o.beta()}, {"energy", o.q()}, {"angular_momentum", o.k()}};
-  };
-  r.fields = {{"criterion", criterion},
-              {"objective", energy ? "minimise (1/2) int |u|^2 dt with |u| <= a (u the thrust over the "
-                                     "reference weight)"
-                                   : "minimise the propellant 1 - M(b)/M(a) (eqs. 3.16-3.17)"},
-              {"formulation", form},
-              {"throttle", throttle},
-              {"a", pb.engine.a},
-              {"c", pb.engine.c},
-              {"target_orbit", orbit_json(pb.target_orbit)},
-              {"duration_given", pb.duration.has_value()},
-              {"polar_angle_given", pb.polar_angle.has_value()},
-              {"units", units},
-              {"stages", s.stages}};
-  if (pb.initial_state)
-    r.fields["initial_state"] = {{"r", pb.initial_state->r}, {"theta", pb.initial_state->theta},
-                                 {"u_r", pb.initial_state->u_r}, {"u_theta", pb.initial_state->u_theta}};
-  else
-    r.fields["initial_orbit"] = orbit_json(pb.initial_orbit);
+  r.fields = transfer_fields(pb, criterion, form, throttle, s.stages);
   r.fields["impulsive_delta_v"] = s.impulsive_delta_v;
   if (!solved) return r;
   io::json burns = io::json::array();
@@ -405,14 +405,7 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
     return p;
   };
   r.tables.push_back(trajectory(at, s.duration, pb.engine.c));
-  // A fixed departure state is drawn with its osculating orbit (bound: energy < 0).
-  orbit_spec from = pb.initial_orbit;
-  if (pb.initial_state) {
-    const auto& d = *pb.initial_state;
-    const double q = 0.5 * (d.u_r * d.u_r + d.u_theta * d.u_theta) - 1.0 / d.r;
-    from = q < 0.0 ? orbit_spec::from_energy_momentum(q, d.r * d.u_theta) : orbit_spec::circle(d.r);
-  }
-  r.plots = transfer_plots(from, pericentre_angle(s.x0), pb.target_orbit, pericentre_angle(xf));
+  r.plots = transfer_plots(drawn_departure(pb), pericentre_angle(s.x0), pb.target_orbit, pericentre_angle(xf));
   return r;
 }
 

@@ -1,7 +1,8 @@
 // The limited_thrust key `formulation: psi_state | orbital_linear` through the command line (seed
 // 002 sections 6 and 7): Bryson and Ho's published r(t_f) = 1.525278 and the polar answer on the
 // same problem, the fuel transfer between circles against polar and above Hohmann's impulsive
-// bound (vis-viva, written out here), and the combinations not covered rejected naming the field.
+// bound (vis-viva, written out here), a fixed angle with an elliptic target and a fixed duration
+// from a fixed state against polar, and the combinations not covered rejected naming the field.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -65,6 +66,31 @@ TEST(CliFormulations, FuelBetweenCirclesInEachFormulation) {
   }
 }
 
+// The rest of the fuel problems, one example per formulation: the cost against the polar solver's
+// on the same file (polar_comparison, and the file solved again with formulation=polar), the
+// boundary residual, the fixed duration or angle met.
+TEST(CliFormulations, FixedDurationOrAngleAndEllipsesInEachFormulation) {
+  struct ex {
+    const char* file;
+    const char* form;
+    const char* fixed;  // "duration" or "polar_angle"
+  };
+  for (const ex& e : {ex{"ellipse_fuel_psi_state.yaml", "psi_state", "polar_angle"},
+                      ex{"fixed_state_fuel_orbital_linear.yaml", "orbital_linear", "duration"}}) {
+    const json j = solve(example(e.file));
+    ASSERT_EQ(j["status"], "optimal") << e.file << j.dump();
+    EXPECT_EQ(j["formulation"], e.form);
+    const json polar = solve(example(e.file) + " --set formulation=polar");
+    ASSERT_EQ(polar["status"], "optimal") << e.file;
+    EXPECT_NEAR(j["cost"].get<double>(), polar["cost"].get<double>(), 1e-9) << e.file;
+    EXPECT_LT(std::abs(j["polar_comparison"]["difference"].get<double>()), 1e-9) << e.file;
+    EXPECT_LT(j["pmp_checks"]["boundary_residual"].get<double>(), 1e-10) << e.file;
+    EXPECT_TRUE(j[std::string(e.fixed) + "_given"].get<bool>()) << e.file;
+    EXPECT_NEAR(j[e.fixed].get<double>(), polar[e.fixed].get<double>(), 1e-9) << e.file;
+    EXPECT_GE(j["burns"].size(), 2u) << e.file;
+  }
+}
+
 // Not covered: an input error naming the field (exit code 2), never a silent fallback to polar.
 TEST(CliFormulations, UncoveredCombinationsNameTheField) {
   const std::string fu = example("circle_to_circle_fuel_orbital_linear.yaml");
@@ -74,10 +100,7 @@ TEST(CliFormulations, UncoveredCombinationsNameTheField) {
       {en + " --set formulation=orbital_linear", "formulation"},
       {fu + " --set formulation=huv", "formulation"},
       {fu + " --set formulation=cartesian", "formulation"},
-      {fu + " --set duration=6", "duration"},
-      {fu + " --set polar_angle=4", "polar_angle"},
-      {fu + " --set 'target_orbit={apocenter: 2, pericenter: 1.5}'", "target_orbit"},
-      {fu + " --set formulation=psi_state --set 'initial_orbit={apocenter: 1.2, pericenter: 1}'", "initial_orbit"},
+      {fu + " --set formulation=psi_state --set criterion=energy --set duration=6", "formulation"},
   };
   for (const auto& [args, field] : cases) {
     const json j = solve(args, 2);

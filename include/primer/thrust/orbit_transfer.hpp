@@ -190,6 +190,26 @@ struct orbit_transfer_problem {
   void validate() const;
 };
 
+// What a fuel or energy problem fixes and frees: the shooting's unknowns and equations follow from
+// it (the boundary conditions and transversality of the header comment). Shared by the polar
+// solver and formulation_shooting.hpp.
+struct transfer_shape {
+  bool circle_departure = false;   // x(a) fixed by a circular initial orbit
+  bool fixed_point = false;        // x(a) fixed by initial_state
+  bool departure_free = false;     // the true anomaly f0 of x(a) an unknown (elliptic orbit, point free)
+  bool circle_target = false;      // (r, u_r, u_theta)(b) fixed; else (3.14)-(3.15) and (3.24) / (3.27)
+  bool angle_fixed = false;        // (3.26), lambda_theta an unknown constant; else (3.18)
+  bool time_free = false;          // H = 0 (3.20); else (3.28), H an unknown constant
+  bool burn_at_departure = false;  // sigma(a) = threshold replaces H = 0 (the departure-coast symmetry)
+};
+transfer_shape shape_of(const orbit_transfer_problem& pb);
+// The departure orbit, or the osculating orbit of a fixed departure point.
+orbit_spec departure_orbit(const orbit_transfer_problem& pb);
+// The state (mu = 1) on the orbit of angular momentum k and eccentricity e at true anomaly f
+// (theta = 0), and its derivative in f: r = k^2 / (1 + e cos f), u_r = e sin f / k, u_theta =
+// (1 + e cos f) / k (eqs. 7.10-7.13 with Z = 1/k).
+vec5 orbit_point(double e, double k, double f, vec5* d_df = nullptr);
+
 // One burn (full thrust) of the solution.
 struct burn {
   double start = 0.0, end = 0.0;
