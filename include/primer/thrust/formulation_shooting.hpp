@@ -76,7 +76,32 @@
 // of the end conditions, so the roots form a family; the member reported arrives at the end of
 // the last burn (the polar solver's), the end moved back to the last cutoff.
 //
-// COVERAGE
+// Fuel: after the first start that converges, the converged polar solution mapped into F is shot
+// too and the extremal spending less propellant (by more than 1e-9 in mu(b)) is kept (`start`
+// names it): two starts may reach different extremals of F (measured: the unit circle to the
+// ellipse 1.8 x 1.4 in the duration 5.8, orbital_linear from the impulsive start, 2.5e-3 more
+// propellant than polar's). The polar solution's start carries its arcs, for the scheduled
+// shooting when the event-located one fails from it.
+//
+// Covered: criterion final_radius with full thrust throughout (measured t_f = 1 ... 8,
+// a = 0.02 ... 0.5, within 7e-12 of polar; an extremal with a coast is reported not_converged by
+// the CLI) and criterion fuel with every combination the polar solver takes: orbits given by
+// {apocenter, pericenter} or {energy, angular_momentum} at departure and arrival (circles
+// included), the departure point free on the initial orbit or fixed (initial_state), the duration
+// and the polar angle each free or fixed. Measured in both formulations (`sh
+// bench/formulations_sweep.sh`, the CLI against polar; docs/PROBLEM_FILES.md): 23 problems (a = 0.1 with c = 1 between the circles 1 and
+// 1.5, duration 4.5 or 5, angle 3.3 or 3.6, both; to the ellipse 1.8 x 1.4, free, angle 3.2,
+// duration 5.8; from the ellipse 1.2 x 1 by apsides or (q, k), free or duration 4.8, and to the
+// ellipse; from the fixed states (1, 0.3, 0.05, 1.02), free, duration 4.5 or angle 3.0, and
+// (1, 0.5, 0, 1); a = 0.5, 1, 2, 5, 10; c = 0.3 to the circle 3) all optimal, boundary residual
+// <= 6e-11; cost within 5e-12 of polar's at a = 0.1, 8e-11 at a = 0.5 and 1 (polar's event-located
+// residual is accepted at 1e-9 there; at a = 1 the two formulations agree with each other to
+// 1e-14), 1.3e-14 at a = 2 ... 10 (both scheduled). Not converged: a = 1 with the duration fixed
+// at 5 (the polar solver fails too, its continuation to the duration stopping at 0.25, and the
+// impulsive start does not converge in F).
+// Propagation steps at most 1/32 of the span (Bryson-Ho at rtol 1e-13 and in the evidence; free
+// at 1e-10) or 1/128 (fuel: a shorter burn between two step ends would be missed). Not covered
+// (an input_error naming the field): criterion energy.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
@@ -130,7 +155,7 @@ struct formulation_shot {
 // (solve_max_radius) runs too, for the comparison and the second start.
 formulation_shot shoot_max_radius(const max_radius_problem& problem, canonical_formulation f);
 
-// Minimum fuel shot in F. Throws primer::input_error (field named) outside the covered cases.
+// Minimum fuel shot in F. Throws primer::input_error (field named) for criterion energy.
 formulation_shot shoot_fuel(const orbit_transfer_problem& problem, canonical_formulation f);
 
 // The solution at time t (in [0, duration]) mapped to polar with the seed's (Mayer) multipliers,
