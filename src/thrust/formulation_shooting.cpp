@@ -787,6 +787,10 @@ polar_guess polar_solution_start(const orbit_transfer_solution& ps, const fuel_s
   g.departure.H = ps.checks.hamiltonian;  // the engine's H is the Mayer one (H = -Lambda_t in 7.2)
   g.duration = ps.duration - ts;
   g.f0 = ps.departure_true_anomaly;
+  if (ts > 0.0 && spec.shape.departure_free) {  // the relight's true anomaly on the departure orbit
+    const double k = spec.departure.k();
+    g.f0 = std::atan2(g.departure.x(polar::u_r) * k, g.departure.x(polar::u_theta) * k - 1.0);
+  }
   return g;
 }
 
