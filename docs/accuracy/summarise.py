@@ -1,10 +1,22 @@
 """The 1 % tables of docs/ACCURACY.md from docs/accuracy/*/map.csv: for each T, grid and model,
 per eps0 the largest lambda up to which |J_linear / J_nonlinear - 1| <= 1 % at every grid point
-from the smallest lambda (- : not even at the smallest), and the status counts."""
+from the smallest lambda (- : not even at the smallest), and the status counts. At the optimal
+departure (docs/accuracy/optimal/) also each linear theory's own optimum against the nonlinear
+optimum ("(own optimum)" rows)."""
 import csv, os, sys
 
 MODELS = ["elliptic_linear", "tschauner_hempel", "rotating_frame_exact", "rotating_frame_seed", "elements"]
 here = sys.argv[1]
+
+
+def columns(rows):
+    """(label, CSV column) of each model's relative error at the nonlinear tau0 and, where the map
+    has them (tau0: optimal), of each linear theory's own optimal departure against the nonlinear
+    optimum (label "<model> (own optimum)")."""
+    out = [(m, f"linear_models.{m}.relative_error") for m in MODELS]
+    out += [(f"{m} (own optimum)", f"linear_models.{m}.optimum.relative_error") for m in MODELS
+            if f"linear_models.{m}.optimum.relative_error" in rows[0]]
+    return out
 for grid, title in [("small", "lambda in [0.001, 0.05], eps0 in [0, 0.1]"),
                     ("full", "lambda in [0.001, 0.5], eps0 in [0, 0.4]")]:
     print(f"\n### Grid {title} (11 x 11)\n")
@@ -16,8 +28,7 @@ for grid, title in [("small", "lambda in [0.001, 0.05], eps0 in [0, 0.1]"),
             print("| T | model | " + " | ".join(f"{e:g}" for e in eps) + " |")
             print("|---|---|" + "---|" * len(eps))
             first = False
-        for m in MODELS:
-            col = f"linear_models.{m}.relative_error"
+        for m, col in columns(rows):
             cells = []
             for e in eps:
                 line = sorted((r for r in rows if float(r["eps0"]) == e), key=lambda r: float(r["lambda"]))

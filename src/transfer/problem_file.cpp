@@ -252,41 +252,70 @@ linear_parameters linear_parameters_of(const orbit_elements& from, const orbit_e
 
 // `linear_models`: each linear theory's J for the transfer of pb, in the nonlinear J's units
 // (lengths a0: the rotating frame's J, in units of l = a0 (1 - e0^2), times (1 - e0^2)^2), and
-// J_linear / J_nonlinear - 1 when the nonlinear J is known.
-io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, double cost) {
+// J_linear / J_nonlinear - 1 when the nonlinear J is known. With own_optimum (tau0: optimal),
+// each theory's own optimal departure beside it: `optimum` {tau0, cost, relative_error against
+// the nonlinear optimum}, the global minimum over tau0 in [0, 2 pi) of that theory's J
+// (minimise_periodic: a 48-point scan, Brent at every local minimum).
+io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, double cost, bool own_optimum) {
   const linear_parameters q = linear_parameters_of(pb.initial_orbit, pb.target_orbit);
   const double l_over_a0 = 1.0 - q.eps0 * q.eps0;
+  auto relative = [&](double J) {
+    return std::isfinite(cost) && cost > 0.0 ? io::json(J / cost - 1.0) : io::json(nullptr);
+  };
   auto entry = [&](std::optional<double> J) {
     io::json e = {{"cost", nullptr}, {"relative_error", nullptr}};
     if (J && std::isfinite(*J)) {
       e["cost"] = *J;
-      if (std::isfinite(cost) && cost > 0.0) e["relative_error"] = *J / cost - 1.0;
+      e["relative_error"] = relative(*J);
     }
     return e;
   };
+  const double inf = std::numeric_limits<double>::infinity();
+  using theory = std::function<double(double tau0)>;  // J at tau0, +inf when not solved
+  std::vector<std::pair<const char*, theory>> theories;
+  theories.emplace_back("elliptic_linear", [&](double tau0) {
+    nonlinear_problem p = pb;
+    p.tau0 = tau0;
+    const elliptic_linear_solution th = solve_elliptic_linear(p, false);
+    return th.summary.status == solve::status::optimal ? th.cost : inf;
+  });
+  if (q.representable) {
+    auto rotating = [&](double tau0) {
+      rotating_frame_problem rf;
+      rf.eps = q.eps0, rf.lambda = q.p_ratio, rf.E = q.E, rf.psi = q.psi, rf.alpha = q.alpha, rf.phi1 = q.phi1;
+      rf.T = pb.T, rf.tau0 = tau0;
+      return rf;
+    };
+    theories.emplace_back("rotating_frame_exact", [&, rotating](double tau0) {
+      const rotating_frame_solution x = solve_rotating_frame(rotating(tau0));
+      return x.summary.status == solve::status::optimal ? x.cost * l_over_a0 * l_over_a0 : inf;
+    });
+    theories.emplace_back("rotating_frame_seed", [&, rotating](double tau0) {
+      const seed_expansion_solution x = solve_seed_expansion(rotating(tau0));
+      return x.summary.status == solve::status::optimal ? x.cost * l_over_a0 * l_over_a0 : inf;
+    });
+    theories.emplace_back("elements", [&](double tau0) {
+      element_problem ep;
+      ep.lambda = q.a_ratio, ep.eps0 = q.eps0, ep.E = q.E, ep.omega_f = q.omega_f, ep.i_f = q.i_f;
+      ep.Omega_f = q.Omega_f, ep.T = pb.T, ep.tau0 = tau0;
+      const element_solution y = solve_elements(ep);
+      return y.summary.status == solve::status::optimal ? y.cost : inf;  // u = A / (a0 n^2) already
+    });
+  }
   io::json out = io::json::object();
   out["tschauner_hempel"] = entry(linear_cost);
-  const elliptic_linear_solution th = solve_elliptic_linear(pb, false);
-  out["elliptic_linear"] = entry(th.summary.status == solve::status::optimal ? std::optional<double>(th.cost)
-                                                                              : std::nullopt);
-  std::optional<double> rf_exact, rf_seed, el;
-  if (q.representable) {
-    rotating_frame_problem rf;
-    rf.eps = q.eps0, rf.lambda = q.p_ratio, rf.E = q.E, rf.psi = q.psi, rf.alpha = q.alpha, rf.phi1 = q.phi1;
-    rf.T = pb.T, rf.tau0 = pb.tau0;
-    const rotating_frame_solution x = solve_rotating_frame(rf);
-    if (x.summary.status == solve::status::optimal) rf_exact = x.cost * l_over_a0 * l_over_a0;
-    const seed_expansion_solution s = solve_seed_expansion(rf);
-    if (s.summary.status == solve::status::optimal) rf_seed = s.cost * l_over_a0 * l_over_a0;
-    element_problem ep;
-    ep.lambda = q.a_ratio, ep.eps0 = q.eps0, ep.E = q.E, ep.omega_f = q.omega_f, ep.i_f = q.i_f;
-    ep.Omega_f = q.Omega_f, ep.T = pb.T, ep.tau0 = pb.tau0;
-    const element_solution y = solve_elements(ep);
-    if (y.summary.status == solve::status::optimal) el = y.cost;  // u = A / (a0 n^2) already
+  for (const auto& [name, J] : theories) {
+    io::json e = entry(J(pb.tau0));
+    if (own_optimum) {
+      const periodic_minimum m = minimise_periodic(J, 2.0 * pi);
+      e["optimum"] = {{"tau0", m.argument},
+                      {"cost", std::isfinite(m.value) ? io::json(m.value) : io::json(nullptr)},
+                      {"relative_error", std::isfinite(m.value) ? relative(m.value) : io::json(nullptr)}};
+    }
+    out[name] = e;
   }
-  out["rotating_frame_exact"] = entry(rf_exact);
-  out["rotating_frame_seed"] = entry(rf_seed);
-  out["elements"] = entry(el);
+  for (const char* name : {"rotating_frame_exact", "rotating_frame_seed", "elements"})
+    if (!out.contains(name)) out[name] = entry(std::nullopt);
   if (!q.representable) out["note"] = "rotating frame and elements: no eccentricity ratio E for a circle to an ellipse";
   return out;
 }
@@ -495,7 +524,8 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
   }
   r.fields["linear_cost"] = s.linear_cost;
   r.fields["linear_models"] = linear_models_of(
-      pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN());
+      pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN(),
+      !in.tau0);
   r.fields["stages"] = s.stages;
   if (!record(r, sum, s.cost)) return r;
   if (in.si) r.fields["J_SI"] = cost_kw_per_kg(s.cost, in.mu_si, in.a0_si);

@@ -6,10 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -553,3 +555,31 @@ TEST(CliOrbits, SeedKeysOfModelNonlinearAreCheckedAndExclusive) {
 }
 
 }  // namespace
+
+// With tau0: optimal each linear theory's own optimal departure is reported beside its J at the
+// nonlinear optimum's tau0: never above it, never above that theory's J on an independent
+// 24-point grid of fixed departures (each a separate CLI solve), and for elliptic_linear the
+// optimum of `model: elliptic_linear, tau0: optimal` (its own departure search).
+TEST(CliOrbits, EachLinearTheoryReportsItsOwnOptimalDeparture) {
+  const std::string file = std::string(PRIMER_SOURCE_DIR) + "/docs/accuracy/study.yaml --set eps0=0.2 --set T=3.14159";
+  const json j = solve(file + " --set tau0=optimal");
+  ASSERT_EQ(j["status"], "optimal") << j.dump();
+  const std::array<const char*, 4> models{"elliptic_linear", "rotating_frame_exact", "rotating_frame_seed", "elements"};
+  std::array<double, 4> grid_min;
+  grid_min.fill(std::numeric_limits<double>::infinity());
+  for (int k = 0; k < 24; ++k) {
+    const json g = solve(file + " --set tau0=" + std::to_string(2 * pi * k / 24));
+    for (std::size_t m = 0; m < models.size(); ++m) grid_min[m] = std::min(grid_min[m], model_cost(g, models[m]));
+  }
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    const json& o = j["linear_models"][models[m]]["optimum"];
+    const double own = o["cost"].get<double>();
+    EXPECT_LE(own, model_cost(j, models[m]) * (1 + 1e-12)) << models[m];
+    EXPECT_LE(own, grid_min[m] * (1 + 1e-12)) << models[m];
+    EXPECT_NEAR(o["relative_error"].get<double>(), own / j["cost"].get<double>() - 1, 1e-12) << models[m];
+  }
+  const json el = solve(file + " --set model=elliptic_linear --set tau0=optimal");
+  ASSERT_EQ(el["status"], "optimal");
+  EXPECT_NEAR(j["linear_models"]["elliptic_linear"]["optimum"]["cost"].get<double>(), el["cost"].get<double>(),
+              1e-9 * el["cost"].get<double>());
+}
