@@ -6,6 +6,9 @@
 // for it and for the nonlinear model.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <limits>
+
 #include "primer/transfer/bodies.hpp"
 #include "primer/transfer/departure.hpp"
 #include "primer/transfer/nonlinear.hpp"
@@ -39,19 +42,31 @@ void bm_mars_earth_orbit(benchmark::State& state) {
 BENCHMARK(bm_mars_earth_orbit)->Args({90, 1})->Args({180, 0})->Args({180, 1})
     ->Unit(benchmark::kMillisecond);
 
+// Argument 1: linear_trust = infinity, the linear start trusted whatever its extremal's J (the
+// solve before solve_nonlinear compared starts); 0: the default.
+nonlinear_options trust_options(bool trusting) {
+  nonlinear_options o;
+  if (trusting) o.linear_trust = std::numeric_limits<double>::infinity();
+  return o;
+}
+
 void bm_mars_earth_rendezvous(benchmark::State& state) {
   nonlinear_problem pb = problem(180.0, true, 2.0);
   const auto orbit = solve_nonlinear(pb);
   pb.target = transfer_target::rendezvous;
   const double n_t = std::pow(pb.target_orbit.a / pb.initial_orbit.a, -1.5);
   pb.target_phase = orbit.arrival_mean_anomaly + 0.3 - n_t * (pb.tau0 + pb.T);
+  const nonlinear_options opt = trust_options(state.range(0) != 0);
+  std::size_t starts = 0;
   for (auto _ : state) {
-    const auto s = solve_nonlinear(pb);
+    const auto s = solve_nonlinear(pb, opt);
     if (s.summary.status != primer::solve::status::optimal) state.SkipWithError("not optimal");
+    starts = s.extremals.size();
     benchmark::DoNotOptimize(s.cost);
   }
+  state.counters["starts"] = static_cast<double>(starts);
 }
-BENCHMARK(bm_mars_earth_rendezvous)->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_mars_earth_rendezvous)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void bm_linear_start(benchmark::State& state) {
   const nonlinear_problem pb = problem(180.0, true, 2.0);
@@ -84,15 +99,18 @@ BENCHMARK(bm_elliptic_linear_departure)->Arg(90)->Arg(180)->Unit(benchmark::kMil
 
 void bm_nonlinear_departure(benchmark::State& state) {
   const nonlinear_problem pb = problem(static_cast<double>(state.range(0)), true, 0.0);
+  transfer_departure_options o;
+  o.solver = trust_options(state.range(1) != 0);
   int solves = 0;
   for (auto _ : state) {
-    const auto d = nonlinear_departure(pb);
+    const auto d = nonlinear_departure(pb, o);
     if (d.summary.status != primer::solve::status::optimal) state.SkipWithError("not optimal");
     solves = d.nonlinear_solves;
     benchmark::DoNotOptimize(d.cost);
   }
   state.counters["nonlinear_solves"] = solves;
 }
-BENCHMARK(bm_nonlinear_departure)->Arg(90)->Arg(180)->Unit(benchmark::kMillisecond);
+BENCHMARK(bm_nonlinear_departure)->Args({90, 0})->Args({180, 0})->Args({90, 1})->Args({180, 1})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

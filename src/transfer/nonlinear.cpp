@@ -346,12 +346,26 @@ void set_target(const normalised& c, const mat6& mf, double l, lq_problem<6>& q)
   }
 }
 
+// The revolutions a path near O makes when it arrives at the target point of mean longitude l
+// (orbit) or at the body (rendezvous): O's true-anomaly advance over [tau0, tauf] plus the angle of
+// the arrival position ahead of O(tauf) about h0, in (-pi, pi], over 2 pi.
+double linear_revolutions(const normalised& c, double l) {
+  const double e0 = c.initial.e;
+  auto centre = [e0](double m) {  // equation of the centre, nu - M in (-pi, pi]
+    return std::remainder(orbit::true_from_mean(m, e0) - m, two_pi);
+  };
+  const double swept_o = (c.tf - c.tau0) + centre(c.tf) - centre(c.tau0);
+  const vec3 ro = c.o_f.head<3>(), rf = point_on(c.q1, l).x.head<3>();
+  const vec3 h0 = c.x0.head<3>().cross(c.x0.tail<3>()).normalized();
+  return (swept_o + std::atan2(h0.dot(ro.cross(rf)), ro.dot(rf))) / two_pi;
+}
+
 }  // namespace
 
-linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt) {
+std::vector<linear_start> solve_linear_starts(const nonlinear_problem& pb,
+                                              const nonlinear_options& opt) {
   pb.validate();
   const normalised c = normalise(pb);
-  linear_start out;
   lq_problem<6> q;
   const elliptic_linear model{c.initial.e};
   const mat6 m0 = frame_jacobian(c.x0);
@@ -362,7 +376,7 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
   lq_options lo;
   lo.verify = false;
   const bool orbit = c.kind == transfer_target::orbit;
-  // The first solve (for Phi and W; an orbit's arrival point is then chosen below): the body's
+  // The first solve (for Phi and W; an orbit's arrival points are then chosen below): the body's
   // state, or the target orbit's point at O's mean longitude.
   double l = orbit ? c.l_o : c.l_body;
   // Orbit: a scan of the target orbit in true anomaly (no Kepler equation), r and v from its
@@ -385,16 +399,18 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
   }
   set_target(c, mf, l, q);
   lq_core<6> core = solve_lq_core(model, q, lo);  // Phi(tauf, tau0) and W, once
-  auto take = [&] {
+  auto take = [&](linear_start& out) {
     out.status = core.status;
     out.reason = core.reason;
     out.cost = core.cost;
     out.p0 = m0.transpose() * (core.phi.transpose() * (q.c.transpose() * core.nu));
     out.arrival_longitude = l;
+    out.revolutions = linear_revolutions(c, l);
     return core.status == solve::status::optimal;
   };
-  if (!take() || !orbit) return out;
-  out.arrival_converged = false;
+  std::vector<linear_start> starts(1);
+  if (!take(starts[0]) || !orbit) return starts;
+  starts.clear();
 
   // J(l) = r^T W^-1 r / 2 with its derivatives in l (C = I, so the engine's G is W).
   const Eigen::LDLT<mat6> w(core.gramian);
@@ -413,36 +429,63 @@ linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_opt
     a.h = a.gn + r2.dot(y);
     return a;
   };
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& [lk, x] : points) {
-    const vec6 r = mf * (x - c.o_f) - free;
-    if (const double j = 0.5 * r.dot(w.solve(r)); j < best) {
-      best = j;
-      l = lk;
-    }
+  std::vector<double> js;
+  for (const auto& pt : points) {
+    const vec6 r = mf * (pt.second - c.o_f) - free;
+    js.push_back(0.5 * r.dot(w.solve(r)));
   }
-  along a = eval(l);
-  for (int k = 0; k < std::max(1, opt.linear_iterations) && !out.arrival_converged; ++k) {
-    double step = -a.g / (a.h > 0.0 ? a.h : a.gn);
-    step = std::clamp(step, -0.5, 0.5);
-    along trial = eval(l + step);
-    for (int halving = 0; halving < 30 && trial.j > a.j && std::abs(step) >= opt.linear_tolerance;
-         ++halving) {
-      step *= 0.5;
-      trial = eval(l + step);
+  // Every local minimum of the cyclic scan, refined by Newton's method on dJ/dl = 0.
+  for (int k = 0; k < scan; ++k) {
+    const double jk = js[k];
+    if (!(jk <= js[(k + scan - 1) % scan] && jk < js[(k + 1) % scan])) continue;
+    linear_start out;
+    out.arrival_converged = false;
+    l = points[k].first;
+    along a = eval(l);
+    for (int it = 0; it < std::max(1, opt.linear_iterations) && !out.arrival_converged; ++it) {
+      double step = -a.g / (a.h > 0.0 ? a.h : a.gn);
+      step = std::clamp(step, -0.5, 0.5);
+      along trial = eval(l + step);
+      for (int halving = 0;
+           halving < 30 && trial.j > a.j && std::abs(step) >= opt.linear_tolerance; ++halving) {
+        step *= 0.5;
+        trial = eval(l + step);
+      }
+      ++out.arrival_iterations;
+      out.arrival_converged = std::abs(step) < opt.linear_tolerance;
+      l += step;
+      a = trial;
     }
-    ++out.arrival_iterations;
-    out.arrival_converged = std::abs(step) < opt.linear_tolerance;
-    l += step;
-    a = trial;
+    // Two scan minima that Newton took to the same point count once.
+    const bool seen = std::any_of(starts.begin(), starts.end(), [&](const linear_start& s) {
+      return std::abs(unwrap_near(l, s.arrival_longitude) - s.arrival_longitude) < 1e-6;
+    });
+    if (seen) continue;
+    out.arrival_curvature = a.h;
+    // The engine at the arrival point: q = dl ~ 0, the costate and J.
+    set_target(c, mf, l, q);
+    core.status = solve::status::optimal;
+    detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
+    take(out);
+    starts.push_back(std::move(out));
   }
-  out.arrival_curvature = a.h;
-  // The engine at the arrival point: q = dl ~ 0, the costate and J.
-  set_target(c, mf, l, q);
-  core.status = solve::status::optimal;
-  detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
-  take();
-  return out;
+  if (starts.empty()) {  // a scan without a strict local minimum (J constant along the orbit)
+    starts.resize(1);
+    l = points[0].first;
+    set_target(c, mf, l, q);
+    core.status = solve::status::optimal;
+    detail::solve_from_transition(q, lo, "the transition matrix of the linear start failed", core);
+    take(starts[0]);
+  }
+  std::stable_sort(starts.begin(), starts.end(), [](const linear_start& a, const linear_start& b) {
+    const bool oa = a.status == solve::status::optimal, ob = b.status == solve::status::optimal;
+    return oa != ob ? oa : a.cost < b.cost;
+  });
+  return starts;
+}
+
+linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt) {
+  return solve_linear_starts(pb, opt).front();
 }
 
 elliptic_linear_solution solve_elliptic_linear(const nonlinear_problem& pb, bool verify) {
@@ -567,6 +610,16 @@ nonlinear_solution evaluate(const normalised& c, const Eigen::VectorXd& y, const
   const vec3 ro = c.o_f.head<3>(), rf = zf.head<3>();
   const vec3 h0 = c.x0.head<3>().cross(c.x0.tail<3>()).normalized();
   sol.delta_theta = std::atan2(h0.dot(ro.cross(rf)), ro.dot(rf));
+  // The angle r sweeps about h0, summed over the integrator's steps (each far below pi).
+  double swept = 0.0;
+  vec3 prev = c.x0.head<3>();
+  auto sweep_to = [&](const vec3& r) {
+    swept += std::atan2(h0.dot(prev.cross(r)), prev.dot(r));
+    prev = r;
+  };
+  for (const auto& st : traj->steps()) sweep_to(st.x.head<3>());
+  sweep_to(rf);
+  sol.revolutions = swept / two_pi;
   Eigen::VectorXd F;
   shooting_function{c, 1.0, opt.integration}(y, F, nullptr);
   sum.residual_norm = F.norm();
@@ -585,11 +638,14 @@ nonlinear_solution evaluate(const normalised& c, const Eigen::VectorXd& y, const
 nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_options& opt) {
   const auto start = std::chrono::steady_clock::now();
   pb.validate();
+  if (!(opt.linear_trust >= 0.0) && !std::isnan(opt.linear_trust))
+    throw_input_error(context, "linear_trust", ">= 0 (or NaN: explore always)", opt.linear_trust);
   const normalised c = normalise(pb);
   const bool orbit = c.kind == transfer_target::orbit;
   const int unknowns = orbit ? 7 : 6;
   solve::summary work;  // iterations over all stages
   std::vector<std::string> stages;
+  std::vector<nonlinear_extremal> tried;
   auto newton = [&](double s, const Eigen::VectorXd& guess) {
     auto r = damped_newton(shooting_function{c, s, opt.integration}, guess, opt.newton);
     work.iterations += r.iterations;
@@ -598,49 +654,110 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   };
   std::optional<nonlinear_solution> best;
   std::string failure;
-  auto consider = [&](const Eigen::VectorXd& y, bool continued) {
+  auto have = [&] { return best && best->summary.status == solve::status::optimal; };
+  // The extremal of converged unknowns y from a start: evaluated, reported, kept when the
+  // cheapest certified one so far.
+  auto consider = [&](const Eigen::VectorXd& y, bool continued, nonlinear_extremal& e) {
     nonlinear_solution s = evaluate(c, y, opt);
     s.continued = continued;
+    e.status = s.summary.status;
+    e.cost = s.cost;
+    e.arrival_mean_anomaly = s.arrival_mean_anomaly;
+    e.revolutions = s.revolutions;
     if (s.summary.status != solve::status::optimal) {
-      stages.push_back(std::string(continued ? "homotopy" : "linear start") +
-                       " solution rejected: " + s.summary.reason);
+      stages.push_back(e.origin + " solution rejected: " + s.summary.reason);
       failure = s.summary.reason;
       if (!best) best = std::move(s);
       return;
     }
-    if (!best || best->summary.status != solve::status::optimal || s.cost < best->cost) best = std::move(s);
+    if (!have() || s.cost < best->cost) best = std::move(s);
   };
 
-  // Stage 1: the linear start and Newton from it.
-  const linear_start lin = solve_linear_start(pb, opt);
+  // A start's outcome: its stage line (the last one) gets the extremal's J and revolutions.
+  auto settle = [&](bool converged, const Eigen::VectorXd& y, bool continued,
+                    nonlinear_extremal e) {
+    const std::size_t at = stages.size() - 1;
+    if (converged) {
+      consider(y, continued, e);
+      stages[at] += "; J = " + format_number(e.cost) + ", " + format_number(e.revolutions) +
+                    " revolutions";
+    } else {
+      e.status = solve::status::not_converged;
+    }
+    tried.push_back(std::move(e));
+  };
+
+  // Stage 1: the linear start (the linear J's best arrival point, for an orbit) and Newton from it.
+  const std::vector<linear_start> starts = solve_linear_starts(pb, opt);
+  const linear_start& lin = starts.front();
+  auto from_linear = [&](const linear_start& ls, const std::string& origin) {
+    nonlinear_extremal e;
+    e.origin = origin;
+    e.start_cost = ls.cost;
+    Eigen::VectorXd y0(unknowns);
+    y0.head<6>() = ls.p0;
+    if (orbit) y0(6) = ls.arrival_longitude;
+    const auto r = newton(1.0, y0);
+    e.iterations = r.iterations;
+    std::string line = origin + " (Tschauner-Hempel LQ, J = " + format_number(ls.cost);
+    if (orbit)
+      line += ", arrival mean anomaly " + format_number(wrap(ls.arrival_longitude - c.w_target));
+    line += "), Newton: " + std::string(solve::to_string(r.status)) + " in " +
+            std::to_string(r.iterations) + " iterations, |F| = " + format_number(r.residual_norm);
+    stages.push_back(line);
+    settle(r.status == solve::nonlinear_status::converged, r.y, false, std::move(e));
+  };
   if (!opt.use_linear_start) {
     stages.push_back("linear start computed (J = " + format_number(lin.cost) +
                      ") but not used: use_linear_start is off");
   } else if (lin.status == solve::status::optimal) {
-    Eigen::VectorXd y0(unknowns);
-    y0.head<6>() = lin.p0;
-    if (orbit) y0(6) = lin.arrival_longitude;
-    const auto r = newton(1.0, y0);
-    stages.push_back("linear start (Tschauner-Hempel LQ, J = " + format_number(lin.cost) +
-                     "), Newton: " + solve::to_string(r.status) + " in " +
-                     std::to_string(r.iterations) + " iterations, |F| = " +
-                     format_number(r.residual_norm));
-    if (r.status == solve::nonlinear_status::converged) consider(r.y, false);
+    from_linear(lin, "linear start");
   } else {
     stages.push_back(std::string("linear start failed: ") + solve::to_string(lin.status));
   }
+  // The linear start vouches for its extremal only in the linear regime: when that extremal's J
+  // is within linear_trust of the linear J and it makes as many revolutions as the linear path
+  // (within half a revolution). Otherwise (or when stage 1 gave nothing optimal) the
+  // other starts are tried too and the cheapest certified extremal is kept: Newton from the
+  // linear J's other local minima along the target orbit, then the homotopy. With trust, another
+  // linear minimum is still tried when its linear J is below (1 + linear_trust) J: the linear
+  // theory's error could then reorder the two.
+  const double ratio = have() ? best->cost / lin.cost - 1.0 : 0.0;
+  const double turns = have() ? best->revolutions - lin.revolutions : 0.0;
+  const bool far_ratio = !(std::abs(ratio) <= opt.linear_trust);
+  const bool other_turn = std::isfinite(opt.linear_trust) && std::abs(turns) > 0.5;
+  const bool explore = opt.use_linear_start && (!have() || far_ratio || other_turn);
+  if (explore && have())
+    stages.push_back("linear start not trusted: its extremal's J / J_lin - 1 = " +
+                     format_number(ratio) + " (linear_trust " + format_number(opt.linear_trust) +
+                     "), revolutions " + format_number(best->revolutions) + " against the linear " +
+                     format_number(lin.revolutions) + "; the other starts are tried too");
+  if (opt.use_linear_start)
+    for (std::size_t k = 1; k < starts.size(); ++k) {
+      const linear_start& ls = starts[k];
+      if (ls.status != solve::status::optimal) continue;
+      if (!explore && !(std::isfinite(opt.linear_trust) && have() &&
+                        ls.cost < (1.0 + opt.linear_trust) * best->cost))
+        continue;
+      from_linear(ls, "linear start " + std::to_string(k + 1) + " of " +
+                          std::to_string(starts.size()));
+    }
   // Stage 2: homotopy in the boundary conditions from the initial orbit (a = 0) to the target,
-  // when stage 1 gave no optimal solution or when asked to compare.
-  const bool have = best && best->summary.status == solve::status::optimal;
-  if (opt.allow_continuation && (!have || opt.compare_homotopy)) {
+  // when stage 1 gave no optimal solution, when the linear start is not trusted, or when asked to
+  // compare.
+  if (opt.allow_continuation && (!have() || explore || opt.compare_homotopy)) {
+    nonlinear_extremal e;
+    e.origin = "homotopy";
     Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
     if (orbit) y0(6) = c.l_o;
+    const int before = work.iterations;
     const auto path = solve::continue_path(newton, 0.0, 1.0, y0, opt.continuation);
     work.continuation_steps += path.steps;
-    stages.push_back("homotopy in the boundary conditions: " + std::to_string(path.steps) +
-                     " steps, " + std::to_string(path.failures) + " rejected, reached s = " +
-                     format_number(path.lambda));
-    if (path.success) consider(path.y, true);
+    e.iterations = work.iterations - before;
+    stages.push_back("homotopy in the boundary conditions: " +
+                     std::to_string(path.steps) + " steps, " + std::to_string(path.failures) +
+                     " rejected, reached s = " + format_number(path.lambda));
+    settle(path.success, path.y, true, std::move(e));
   }
 
   nonlinear_solution sol;
@@ -650,6 +767,7 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   sol.tauf = c.tf;
   sol.linear_cost = lin.cost;
   sol.stages = std::move(stages);
+  sol.extremals = std::move(tried);
   solve::summary& sum = sol.summary;
   sum.iterations = work.iterations;
   sum.evaluations = work.evaluations;
@@ -662,6 +780,10 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
     sum.reason = std::string("indirect shooting on the inverse-square extremal from the ") +
                  (sol.continued ? "homotopy in the boundary conditions"
                                 : "linear (Tschauner-Hempel) start");
+    int certified = 0;
+    for (const auto& e : sol.extremals) certified += e.status == solve::status::optimal;
+    if (certified > 1)
+      sum.reason += ", the cheapest of " + std::to_string(certified) + " certified extremals";
   }
   sum.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sol;

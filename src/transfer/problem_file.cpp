@@ -497,6 +497,16 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
   r.fields["linear_models"] = linear_models_of(
       pb, s.linear_cost, s.summary.status == solve::status::optimal ? s.cost : std::numeric_limits<double>::quiet_NaN());
   r.fields["stages"] = s.stages;
+  io::json extremals = io::json::array();
+  for (const auto& e : s.extremals)
+    extremals.push_back({{"origin", e.origin},
+                         {"status", solve::to_string(e.status)},
+                         {"start_cost", e.start_cost},
+                         {"cost", e.cost},
+                         {"arrival_mean_anomaly", e.arrival_mean_anomaly},
+                         {"revolutions", e.revolutions},
+                         {"iterations", e.iterations}});
+  r.fields["extremals"] = std::move(extremals);
   if (!record(r, sum, s.cost)) return r;
   if (in.si) r.fields["J_SI"] = cost_kw_per_kg(s.cost, in.mu_si, in.a0_si);
   r.fields["delta_theta"] = s.delta_theta;
@@ -504,6 +514,7 @@ io::report nonlinear_report(const io::json& doc, io::key_reader& keys, transfer_
   r.fields["arrival_true_anomaly"] = s.arrival_true_anomaly;
   if (target == transfer_target::orbit) r.fields["arrival_curvature"] = s.arrival_curvature;
   r.fields["continued"] = s.continued;
+  r.fields["revolutions"] = s.revolutions;
   r.fields["linear_relative_error"] = s.linear_cost / s.cost - 1.0;
   r.fields["pmp_checks"] = {{"terminal_residual", s.terminal_residual},
                             {"transversality_residual", s.transversality_residual},

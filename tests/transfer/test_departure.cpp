@@ -341,7 +341,9 @@ TEST(TransferDeparture, NonlinearScanFindsAMinimumFarFromEveryLinearMinimum) {
 // linear search is flat), but the nonlinear one does: e0 = 0.4 to a = 1.4501, e = 0.4 (apse lines
 // aligned; the accuracy study's lambda = 0.4501, eps0 = 0.4) in T = 2 pi. The search must not take
 // the flat linear J for a flat nonlinear one (it did: J 0.0530 at tau0 = 3.67 in one solve, while
-// J(0) = 0.0097; measured now 0.00212 at 3.05).
+// J(0) = 0.0097; measured now 0.00212 at 3.05). Both of those were extremals from an untrusted
+// linear start (1.39 and 1.08 revolutions); since solve_nonlinear keeps the cheapest of its
+// starts (nonlinear.hpp, linear_trust) it gives J(3.67) = 0.00215 and J(0) = 0.00414 (measured).
 TEST(TransferDeparture, FlatLinearJDoesNotStopTheNonlinearSearch) {
   nonlinear_problem pb;
   pb.initial_orbit.e = 0.4;
@@ -355,7 +357,8 @@ TEST(TransferDeparture, FlatLinearJDoesNotStopTheNonlinearSearch) {
   const auto [arg, best] = grid_minimum([&](double t) { return nonlinear_cost_at(pb, t); }, n);
   EXPECT_LE(d.cost, best * (1 + 1e-12));
   EXPECT_LT(circular_distance(d.tau0, arg), 2 * pi / n);
-  EXPECT_LT(d.cost, 0.5 * nonlinear_cost_at(pb, 0.0));
+  EXPECT_LT(d.cost, nonlinear_cost_at(pb, 0.0));
+  EXPECT_GT(d.nonlinear_solves, 1);
 }
 
 }  // namespace

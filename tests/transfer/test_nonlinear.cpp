@@ -325,6 +325,78 @@ TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
               best.cost);
 }
 
+// The angle r sweeps about the initial orbit's angular momentum over the transfer, in revolutions,
+// from 4000 samples of the solution's dense state (not the solver's own sum over its steps).
+double swept_revolutions(const nonlinear_solution& s) {
+  const Eigen::Vector3d h = s.state(s.tau0).head<3>().cross(s.state(s.tau0).tail<3>()).normalized();
+  Eigen::Vector3d prev = s.state(s.tau0).head<3>();
+  double swept = 0.0;
+  constexpr int n = 4000;
+  for (int k = 1; k <= n; ++k) {
+    const Eigen::Vector3d r = s.state(s.tau0 + (s.tauf - s.tau0) * k / n).head<3>();
+    swept += std::atan2(h.dot(prev.cross(r)), prev.dot(r));
+    prev = r;
+  }
+  return swept / (2 * pi);
+}
+
+// Far from the linear regime (e0 = 0.1 to a = 2, e = 0.3, argp = 2, T = 9, tau0 = 2.45; the
+// linear J 6 times the nonlinear one) Newton from the linear start ends on an extremal that goes
+// round once more (2.08 revolutions, dipping to r = 0.47) at ten times the cost of the 1.11-
+// revolution one; that start is not trusted (linear_trust), the other starts are tried and the
+// cheapest kept. Independent check: the minimum over 12 arrival points of rendezvous solves by
+// the homotopy alone (a different shooting problem, fixed end point, no linear start) is not
+// below the orbit solution, the rendezvous at its own arrival point costs the same, and
+// rendezvous 0.05 rad either side cost more.
+TEST(NonlinearTransfer, CheapestOfTheExtremalsFromSeveralStarts) {
+  nonlinear_problem pb;
+  pb.initial_orbit.e = 0.1;
+  pb.target_orbit = {2.0, 0.3, 0.0, 0.0, 2.0};
+  pb.T = 9.0;
+  pb.tau0 = 2.45;
+  const auto s = solve_nonlinear(pb);
+  ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+  nonlinear_problem r = pb;
+  r.target = transfer_target::rendezvous;
+  nonlinear_options homotopy_only;
+  homotopy_only.use_linear_start = false;
+  auto rendezvous = [&](double m) {
+    r.target_phase = phase_for_arrival(pb, m);
+    const auto sr = solve_nonlinear(r, homotopy_only);
+    EXPECT_EQ(sr.summary.status, status::optimal) << "arrival " << m << ": " << sr.summary.reason;
+    return sr.summary.status == status::optimal ? sr.cost : std::numeric_limits<double>::infinity();
+  };
+  double grid = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 12; ++k) grid = std::min(grid, rendezvous(2 * pi * k / 12));
+  std::printf("[ measured ] J = %.10f (%zu starts, %.4f revolutions), rendezvous grid min %.10f\n",
+              s.cost, s.extremals.size(), s.revolutions, grid);
+  EXPECT_LE(s.cost, grid);
+  EXPECT_TRUE(primer::test::near(rendezvous(s.arrival_mean_anomaly), s.cost, 1e-9));
+  EXPECT_GT(rendezvous(s.arrival_mean_anomaly - 0.05), s.cost);
+  EXPECT_GT(rendezvous(s.arrival_mean_anomaly + 0.05), s.cost);
+  // The cause: trusting the linear start, the extremal with one revolution more.
+  nonlinear_options trusting;
+  trusting.linear_trust = std::numeric_limits<double>::infinity();
+  const auto t = solve_nonlinear(pb, trusting);
+  ASSERT_EQ(t.summary.status, status::optimal) << t.summary.reason;
+  EXPECT_FALSE(t.continued);
+  EXPECT_GT(t.cost, 5 * s.cost);
+  EXPECT_NEAR(swept_revolutions(t), swept_revolutions(s) + 1, 0.1);
+  EXPECT_NEAR(swept_revolutions(s), s.revolutions, 1e-6);
+  EXPECT_NEAR(swept_revolutions(t), t.revolutions, 1e-6);
+  // Every start is reported; the solution is the cheapest certified one among them, and the
+  // costly extremal is one of them.
+  ASSERT_GE(s.extremals.size(), 2u);
+  EXPECT_EQ(s.extremals.front().origin, "linear start");
+  EXPECT_NEAR(s.extremals.front().cost, t.cost, 1e-9 * t.cost);
+  for (const auto& e : s.extremals)
+    if (e.status == status::optimal) EXPECT_GE(e.cost, s.cost * (1 - 1e-12)) << e.origin;
+  // The common case is one start: Mars to Earth, the linear start within linear_trust.
+  const auto me = solve_nonlinear(mars_earth(90.0, 2.0, true, false));
+  ASSERT_EQ(me.summary.status, status::optimal) << me.summary.reason;
+  EXPECT_EQ(me.extremals.size(), 1u);
+}
+
 // (d) Bad input throws input_error naming the field.
 TEST(NonlinearTransfer, BadInputNamesTheField) {
   using primer::test::input_error_message;
@@ -361,6 +433,11 @@ TEST(NonlinearTransfer, BadInputNamesTheField) {
   EXPECT_NE(input_error_message([] { transfer_target_from_string("flyby"); }).find("'target'"),
             std::string::npos);
   EXPECT_EQ(transfer_target_from_string("rendezvous"), transfer_target::rendezvous);
+  nonlinear_options negative_trust;
+  negative_trust.linear_trust = -0.1;
+  EXPECT_NE(input_error_message([&] { solve_nonlinear(nonlinear_problem{}, negative_trust); })
+                .find("'linear_trust' must be >= 0"),
+            std::string::npos);
   EXPECT_NE(input_error_message([] { body_by_name("venus"); }).find("'earth' or 'mars'"),
             std::string::npos);
 }

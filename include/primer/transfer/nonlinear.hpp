@@ -45,7 +45,9 @@
 // (rotation and frame rate) at tau0. No length scale enters: the linear model is homogeneous, so
 // expressed in units of a0 it gives the a0-unit costate directly (in the rotating-frame model's
 // units l = a0 (1 - e0^2) the costate and J carry factors (1 - e0^2) and (1 - e0^2)^2). If Newton
-// fails from there (or ends at a maximum of J along the target orbit), homotopy in the boundary
+// fails from there (or ends at a maximum of J along the target orbit, or at an extremal whose J
+// is not within linear_trust of the linear J: then Newton from the linear J's other local minima
+// along the target orbit too, and the cheapest certified extremal is kept), homotopy in the boundary
 // conditions: the target's equinoctial elements (a, e sin w~, e cos w~, tan(i/2) sin raan, tan(i/2) cos raan, w~ = raan + argp) and, for a
 // rendezvous, its mean longitude at tauf, blended from the initial orbit's (where a = 0 solves
 // it) to the target's, natural-parameter continuation (solve/continuation.hpp).
@@ -131,6 +133,19 @@ struct nonlinear_options {
   // a local extremal, and far from the linear regime (long T, orbits far apart) the one the
   // linear start leads to need not be the cheapest (docs/VALIDATION.md).
   bool compare_homotopy = false;
+  // The linear start is trusted to lead to the cheapest extremal only when that extremal's J is
+  // within this relative of the linear start's J (|J / J_lin - 1| <= linear_trust) and its
+  // revolutions are within half a revolution of the linear start's (linear_start::revolutions;
+  // that test is off when linear_trust is infinite). Otherwise Newton is also run from the linear
+  // J's other local minima along the target orbit, and the homotopy, and the cheapest certified
+  // extremal is kept (nonlinear_solution::extremals). Far from the linear regime Newton from the
+  // linear start can end on an extremal with another number of revolutions: e0 = 0.1 to a = 2,
+  // e = 0.3, argp = 2 in T = 9 from tau0 = 2.45, 2.08 revolutions and J = 0.0513 from the linear
+  // start (J_lin = 0.033, the linear path 1.27 revolutions), 1.11 revolutions and J = 0.00532 by
+  // the homotopy. Even when trusted, another linear minimum whose linear J is below
+  // (1 + linear_trust) J is tried. >= 0; NaN: always explore; infinity: never (the homotopy then
+  // runs only when stage 1 fails or compare_homotopy is set: the logic before these tests).
+  double linear_trust = 0.5;
   // Orbit target: at most this many Newton steps for the arrival point of the linear start
   // (linear_start), which stop when a step is below linear_tolerance in mean longitude.
   int linear_iterations = 20;
@@ -149,7 +164,9 @@ struct nonlinear_options {
 // costate (its transversality condition, eq. 3.43, holds against the exact tangent). The exact
 // target geometry with first-order dynamics is not a consistent linear theory: its J is off the
 // nonlinear J by O(lambda) with a large coefficient at T >= pi (docs/ACCURACY.md); the linear
-// theory is solve_elliptic_linear below. As a start for the shooting it serves well.
+// theory is solve_elliptic_linear below. As a start for the shooting it serves well in the linear
+// regime; far from it, where J(l) has several local minima, solve_linear_starts gives one start
+// per minimum and solve_nonlinear tries them when the first is not trusted (linear_trust).
 struct linear_start {
   solve::status status = solve::status::not_converged;
   std::string reason;
@@ -159,8 +176,16 @@ struct linear_start {
   int arrival_iterations = 0;      // orbit: Newton steps
   bool arrival_converged = true;   // orbit: the last step was below linear_tolerance
   double arrival_curvature = 0.0;  // orbit: d2J/dl2 at the arrival point (> 0: a minimum)
+  // The revolutions of a path near the initial orbit O to this arrival point: O's true-anomaly
+  // advance over the transfer plus the arrival position's angle ahead of O(tauf), over 2 pi.
+  double revolutions = 0.0;
 };
 linear_start solve_linear_start(const nonlinear_problem& pb, const nonlinear_options& opt = {});
+// Orbit: one linear start per local minimum of the 72-point scan of J(l), each refined by the
+// Newton steps above (two that reach the same point count once), by increasing J (the first is
+// solve_linear_start's). Rendezvous: the one start.
+std::vector<linear_start> solve_linear_starts(const nonlinear_problem& pb,
+                                              const nonlinear_options& opt = {});
 
 // The exact linear theory of the transfer (issue 4, model 3; problem files `model:
 // elliptic_linear`): the Tschauner-Hempel equations about the initial orbit (exact in its
@@ -204,6 +229,17 @@ struct elliptic_linear_solution {
 // skips the check propagation (J, dl and the arrival point only; no trajectory), for searches.
 elliptic_linear_solution solve_elliptic_linear(const nonlinear_problem& pb, bool verify = true);
 
+// One start solve_nonlinear tried and the extremal it led to.
+struct nonlinear_extremal {
+  std::string origin;     // "linear start", "linear start k of n" (the k-th linear minimum), "homotopy"
+  solve::status status = solve::status::not_converged;  // optimal: converged and certified
+  double start_cost = 0.0;  // linear starts: the linear J there
+  double cost = 0.0;        // J of the extremal (when Newton converged)
+  double arrival_mean_anomaly = 0.0;
+  double revolutions = 0.0;  // as nonlinear_solution::revolutions
+  int iterations = 0;        // Newton iterations (Jacobians) of this start
+};
+
 struct nonlinear_solution {
   solve::summary summary;
   transfer_target target = transfer_target::orbit;
@@ -217,10 +253,13 @@ struct nonlinear_solution {
   double delta_theta = 0.0;  // angle of r(tauf) ahead of O (the initial orbit's point at tauf)
                              // about the initial orbit's angular momentum, in (-pi, pi]
   double arrival_curvature = 0.0;  // orbit: d2J/dl2 along the target orbit (> 0: a minimum)
-  bool continued = false;          // the homotopy was needed
+  double revolutions = 0.0;  // angle swept by r about the initial angular momentum / (2 pi)
+  bool continued = false;          // the solution is the homotopy's
   vec6 p0 = vec6::Zero();          // p(tau0)
   double tau0 = 0.0, tauf = 0.0;
   std::vector<std::string> stages;  // one line per stage
+  std::vector<nonlinear_extremal> extremals;  // every start tried, in order; the solution is
+                                              // the cheapest certified one
 
   // Along the solution, tau in [tau0, tauf] (clamped), normalised units: the thrust acceleration
   // a = p_v, the state (r, v), the costate (p_r, p_v), H. Throw std::logic_error when the
