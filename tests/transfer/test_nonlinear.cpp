@@ -320,6 +320,10 @@ TEST(NonlinearTransfer, HomotopyInTheBoundaryConditions) {
   ASSERT_EQ(first.summary.status, status::optimal) << first.summary.reason;
   ASSERT_EQ(best.summary.status, status::optimal) << best.summary.reason;
   EXPECT_LE(best.cost, first.cost);
+  // The linear start's extremal here (J = 0.020782, J / J_lin - 1 = 0.34, 1.18 revolutions) is
+  // beyond linear_trust (0.25), so the default runs the homotopy too and keeps its 0.012366.
+  EXPECT_NEAR(first.cost, best.cost, 1e-9 * best.cost);
+  EXPECT_LT(first.cost, 0.8 * 0.020782);
   EXPECT_GT(best.arrival_curvature, 0.0);
   std::printf("a = 1.5, T = 8: linear start J = %.10f, best of both J = %.10f\n", first.cost,
               best.cost);

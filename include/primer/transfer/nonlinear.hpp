@@ -145,7 +145,7 @@ struct nonlinear_options {
   // the homotopy. Even when trusted, another linear minimum whose linear J is below
   // (1 + linear_trust) J is tried. >= 0; NaN: always explore; infinity: never (the homotopy then
   // runs only when stage 1 fails or compare_homotopy is set: the logic before these tests).
-  double linear_trust = 0.5;
+  double linear_trust = 0.25;
   // Orbit target: at most this many Newton steps for the arrival point of the linear start
   // (linear_start), which stop when a step is below linear_tolerance in mean longitude.
   int linear_iterations = 20;
