@@ -1,7 +1,6 @@
 #include "primer/thrust/max_radius.hpp"
 
 #include <Eigen/Dense>
-#include <boost/math/tools/minima.hpp>
 #include <unsupported/Eigen/AutoDiff>
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 #include "primer/error.hpp"
 #include "primer/ode/integrator.hpp"
 #include "primer/solve/continuation.hpp"
+#include "primer/solve/dense_check.hpp"
 #include "primer/solve/optimal_control.hpp"
 
 namespace primer::thrust {
@@ -382,26 +382,21 @@ fast_result fast_path(const max_radius_problem& problem, const vec5& x0, const v
   return res;
 }
 
-// min Hbar_1 along the fast path's evidence propagation, cheaply. Over each step the state and
-// costate z are modelled by the cubic Hermite interpolant of z and dz/dt at the step's ends, whose
-// error is z^(4)(xi) s^2 (1 - s)^2 h^4 / 24 (s in [0, 1]): largest at the midpoint, where one
-// partial RKF78 step gives the exact z and so the error e = |z_model - z| of that step. Hbar_1 is
-// evaluated exactly at the step points and midpoints, and on the model at s = k/8 and, around each
-// local minimum of those samples, at the model's minimum (Brent): Hbar_1's minimum can be sharp,
-// about 40 in its second derivative where the primer nearly vanishes (t_f = 1), and 8 samples per
-// step then miss it by 2e-6. The model's values enter less 2 |grad Hbar_1| e (Hbar_1 is Lipschitz
-// in z: its primer-magnitude term has unit gradient even where the primer nearly vanishes, which is
-// why z, not Hbar_1, is interpolated). Cost: one partial step per step instead of the seven of
-// solve::sample_extremal (25 % of a Bryson-Ho solve, callgrind).
+// min Hbar_1 along the fast path's evidence propagation, cheaply: solve::min_between_steps
+// (solve/dense_check.hpp), the cubic Hermite model of z over each step with its error measured at
+// the midpoint by one partial RKF78 step, Brent at each local minimum, less 2 |grad Hbar_1| e.
+// Hbar_1's minimum can be sharp (about 40 in its second derivative where the primer nearly
+// vanishes, t_f = 1: 8 samples per step then miss it by 2e-6). Cost: one partial step per step
+// instead of the seven of solve::sample_extremal (25 % of a Bryson-Ho solve, callgrind).
 template <formulation F>
 double min_switching_along(const ode::dense_trajectory<10>& tr, const vec10& zf, const rocket& eng,
                            double weight) {
-  auto h1 = [&eng](const vec10& z) {
+  auto h1 = [&eng](double, const vec10& z) {
     const vec5 x = z.head<5>(), p = z.tail<5>();
     return F == formulation::polar ? polar_h1_max(x, p, eng.c) : huv_h1_max(x, p, eng.c);
   };
   using ad = Eigen::AutoDiffScalar<vec10>;
-  auto h1_gradient = [&eng](const vec10& z) {
+  auto h1_gradient = [&eng](double, const vec10& z) {
     Eigen::Matrix<ad, 5, 1> x, p;
     for (int k = 0; k < 5; ++k) {
       x(k) = ad(z(k), 10, k);
@@ -410,51 +405,12 @@ double min_switching_along(const ode::dense_trajectory<10>& tr, const vec10& zf,
     const ad g = F == formulation::polar ? polar_h1_max<ad>(x, p, eng.c) : huv_h1_max<ad>(x, p, eng.c);
     return vec10(g.derivatives());
   };
-  auto rate = [&](const vec10& z) {
+  auto rate = [&](double, const vec10& z) {
     vec10 dz;
     flow<F, 1>(eng, weight, z, dz, nullptr, nullptr);
     return dz;
   };
-  const auto& steps = tr.steps();
-  if (steps.empty()) return h1(zf);
-  double smin = h1(zf);
-  vec10 d0 = rate(steps.front().x);
-  double slope0 = h1_gradient(steps.front().x).dot(d0);
-  for (std::size_t k = 0; k < steps.size(); ++k) {
-    const auto& st = steps[k];
-    const vec10& z0 = st.x;
-    const vec10& z1 = k + 1 < steps.size() ? steps[k + 1].x : zf;
-    const vec10 d1 = rate(z1);
-    const double slope1 = h1_gradient(z1).dot(d1);
-    auto model = [&](double s) {
-      const double s2 = s * s, s3 = s2 * s;
-      return vec10((2 * s3 - 3 * s2 + 1) * z0 + (s3 - 2 * s2 + s) * st.h * d0 + (-2 * s3 + 3 * s2) * z1 +
-                   (s3 - s2) * st.h * d1);
-    };
-    const vec10 mid = tr.partial_step(st, 0.5 * st.h);
-    const double margin = 2.0 * h1_gradient(mid).norm() * (model(0.5) - mid).norm();
-    smin = std::min({smin, h1(z0), h1(mid)});
-    std::array<double, 9> g{};
-    for (int i = 0; i <= 8; ++i) g[i] = h1(model(i / 8.0));
-    for (int i = 1; i < 8; ++i)
-      if (i != 4) smin = std::min(smin, g[i] - margin);
-    // A minimum strictly inside [s_(i-1), s_(i+1)]: an interior local minimum of the samples, or
-    // an end sample below its neighbour with Hbar_1 still falling into the step (rising out of it).
-    const double th = st.h > 0 ? 1.0 : -1.0;  // slopes are per unit t; s runs with t
-    for (int i = 0; i <= 8; ++i) {
-      const bool interior = i > 0 && i < 8 && g[i] <= g[i - 1] && g[i] <= g[i + 1];
-      const bool at_start = i == 0 && g[0] <= g[1] && th * slope0 < 0.0;
-      const bool at_end = i == 8 && g[8] <= g[7] && th * slope1 > 0.0;
-      if (!interior && !at_start && !at_end) continue;
-      const auto found = boost::math::tools::brent_find_minima([&](double s) { return h1(model(s)); },
-                                                               std::max(i - 1, 0) / 8.0,
-                                                               std::min(i + 1, 8) / 8.0, 24);
-      smin = std::min(smin, found.second - margin);
-    }
-    d0 = d1;
-    slope0 = slope1;
-  }
-  return smin;
+  return solve::min_between_steps<10>(tr, zf, h1, h1_gradient, rate);
 }
 
 template <class Case>

@@ -15,6 +15,7 @@
 #include "primer/ode/hybrid.hpp"
 #include "primer/thrust/coast_jump.hpp"
 #include "primer/solve/continuation.hpp"
+#include "primer/solve/dense_check.hpp"
 #include "primer/solve/nonlinear.hpp"
 
 namespace primer::thrust {
@@ -1180,6 +1181,9 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
   ch.hamiltonian_drift = out.extremal.hamiltonian_drift;
   ch.lambda_theta = za(n + polar::theta);
   ch.max_condition_violation = out.extremal.max_condition_violation;
+  // Between the step points too; the scheduled evidence's segments have the same modes, laws and
+  // flow as fin.sys() (scheduled_system only moves the switches to the clock).
+  ch.dense_max_condition_violation = solve::dense_max_condition_violation(fin.sys(), out.extremal.flow);
   ch.switching_residual = out.extremal.switching_residual;
   ch.departure_switching = fin.sys().switching(0.0, za)(0) - w.l1;
   sum.residual_norm = F.norm();
@@ -1194,6 +1198,11 @@ orbit_transfer_solution solve_orbit_transfer(const orbit_transfer_problem& probl
     return finish(solve::status::not_converged,
                   "the arcs held along the thrust continuation violate the maximum condition by " +
                       format_number(ch.max_condition_violation) + " (the thrust structure changed on the way)");
+  if (!(ch.dense_max_condition_violation <= 1e-9))
+    return finish(solve::status::not_converged,
+                  "the maximum condition fails between the step points by " +
+                      format_number(ch.dense_max_condition_violation) +
+                      " (dense check: sigma crosses its threshold within a step, a burn or coast missed)");
   if (L.time_free && !(std::abs(ch.hamiltonian) <= 1e-8))
     return finish(solve::status::not_converged,
                   "H = " + format_number(ch.hamiltonian) + " on a free-duration extremal");

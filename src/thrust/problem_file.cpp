@@ -391,6 +391,7 @@ io::report transfer_report(const io::json& doc, io::key_reader& keys, const std:
                             {"hamiltonian_drift", k.hamiltonian_drift},
                             {"lambda_theta", k.lambda_theta},
                             {"max_condition_violation", k.max_condition_violation},
+                            {"dense_max_condition_violation", k.dense_max_condition_violation},
                             {"switching_residual", k.switching_residual},
                             {"departure_switching", k.departure_switching}};
   // The seed's multipliers from the engine's Lagrange costate (orbit_transfer.hpp): lambda_mu =

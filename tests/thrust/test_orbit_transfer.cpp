@@ -739,3 +739,64 @@ TEST(OrbitTransfer, ThreeBurnTransferCheckedIndependently) {
 }
 
 }  // namespace
+
+namespace {
+
+// ---- the maximum condition between the step points (checks.dense_max_condition_violation) ----
+
+// The distance by which sigma = mu |p_u| + mu^2 p_mu / c (the coefficient of |u| in H, written
+// out here) lies outside the interval of the throttle applied at t (the mode of the propagation):
+// fuel, coast sigma <= 1/c, full thrust sigma >= 1/c; energy (l1 = 0, l2 = 1), coast sigma <= 0,
+// linear 0 <= sigma <= a, saturated sigma >= a.
+double sampled_violation(const orbit_transfer_solution& s, double a, double c, bool energy, int samples) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<double, double>> pieces =
+      energy ? std::vector<std::pair<double, double>>{{-inf, 0.0}, {0.0, a}, {a, inf}}
+             : std::vector<std::pair<double, double>>{{-inf, 1 / c}, {1 / c, inf}};
+  double v = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const double t = s.duration * k / (samples - 1);
+    const auto z = at(s, t);
+    const Eigen::Vector2d pu(z(5 + polar::u_r), z(5 + polar::u_theta));
+    const double mu = z(polar::mu);
+    const double sigma = mu * pu.norm() + mu * mu * z(5 + polar::mu) / c;
+    const auto [lo, hi] = pieces.at(static_cast<std::size_t>(s.extremal.flow.mode_at(t)));
+    v = std::max({v, lo - sigma, sigma - hi});
+  }
+  return v;
+}
+
+// Circle-to-circle solutions (fuel: free, fixed duration, the scheduled impulsive start at a = 10
+// and for the circle 1 -> 6 with c = 0.3; energy in T = 4.5): the dense check agrees with a
+// 4001-point sampling of sigma on the dense output to 1e-10 (both ~0 on an extremal: the check's
+// bound is not loose where sigma touches its threshold at the switches), and the solution is
+// optimal.
+TEST(OrbitTransfer, DenseMaximumConditionAgreesWithDenseSampling) {
+  struct case_t {
+    orbit_transfer_problem p;
+    bool energy;
+  };
+  std::vector<case_t> cases;
+  orbit_transfer_problem fixed = circles(0.1);
+  fixed.duration = 5.0;
+  orbit_transfer_problem far = circles(0.3);
+  far.engine.c = 0.3;
+  far.target_orbit = orbit_spec::circle(6.0);
+  cases.push_back({fixed, false});
+  cases.push_back({circles(10.0), false});
+  cases.push_back({far, false});
+  cases.push_back({energy_circles(0.1, 1.0, 1.5, 4.5), true});
+  std::vector<orbit_transfer_solution> sols{circle_solution()};
+  for (const auto& k : cases) sols.push_back(solve_orbit_transfer(k.p));
+  cases.insert(cases.begin(), {circles(0.1), false});
+  for (std::size_t i = 0; i < sols.size(); ++i) {
+    const auto& s = sols[i];
+    const double a = cases[i].p.engine.a, c = cases[i].p.engine.c;
+    ASSERT_EQ(s.summary.status, solve::status::optimal) << i << ": " << s.summary.reason;
+    const double sampled = sampled_violation(s, a, c, cases[i].energy, 4001);
+    EXPECT_NEAR(s.checks.dense_max_condition_violation, sampled, 1e-10) << i;
+    EXPECT_GE(s.checks.dense_max_condition_violation, s.checks.max_condition_violation) << i;
+  }
+}
+
+}  // namespace

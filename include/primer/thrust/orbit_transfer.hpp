@@ -224,6 +224,11 @@ struct transfer_checks {
   double lambda_theta = 0.0;           // the isoperimetric constant (0 when the angle is free)
   double max_condition_violation = 0.0;  // sign of Hbar_1 against the throttle applied, max over
                                          // the step points of the distance into the wrong side
+  // The same between the step points as well (solve::dense_max_condition_violation: a cubic
+  // Hermite model of z over each step of the evidence propagation, its error bounded at the
+  // midpoint, Brent at each local extremum of sigma): a burn or coast the extremal misses within
+  // one step. Above 1e-9 the solution is not optimal.
+  double dense_max_condition_violation = 0.0;
   double switching_residual = 0.0;       // max |sigma - l1| at the switches
   double departure_switching = 0.0;      // sigma(a) - l1 (0 when imposed, see above)
 };
