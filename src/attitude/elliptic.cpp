@@ -7,10 +7,10 @@
 #include <string>
 
 #include "primer/attitude/detail/arc_sequences.hpp"
+#include "primer/attitude/detail/linear_blocks.hpp"
 #include "primer/error.hpp"
 #include "primer/ode/integrator.hpp"
 #include "primer/solve/continuation.hpp"
-#include "primer/solve/lti.hpp"
 #include "primer/solve/optimal_control.hpp"
 #include "primer/solve/shooting.hpp"
 
@@ -285,23 +285,16 @@ bool settle_fixed_time(Solution& s, const Solution& fastest, double T, bool& at_
   return false;
 }
 
-// The roll/yaw rows of the body's own linearisation at tau = 0 with the rate frozen (linearise(),
-// the Jacobian): on a circular orbit the time-varying plant itself (constant coefficients), on an
-// elliptic one the start nearest to it for a general inertia.
+// The roll/yaw rows of the body's own linearisation at tau = 0 with the rate frozen: on a circular
+// orbit the time-varying plant itself (constant coefficients), on an elliptic one the start
+// nearest to it for a general inertia.
 solve::lti_model<4, 2> frozen_roll_yaw(const elliptic_plant& plant) {
-  const linear_plant lin = linearise(plant.body, 0.0);
-  solve::lti_model<4, 2> m;
-  m.a = lin.a.topLeftCorner<4, 4>();
-  m.b = lin.b.topLeftCorner<4, 2>();
-  return m;
+  return detail::blocks_of(plant.body, 0.0).roll_yaw;
 }
 
 // A body other than the sphere of eqs. (1.9)-(1.10): its frozen linearisation is a better start
 // than the constant-rate sphere's solution.
-bool general_body(const elliptic_plant& plant) {
-  return plant.blend == 1.0 &&
-         (plant.body.inertia_b != 1.0 || plant.body.inertia_c != 1.0 || plant.body.gravity_gradient);
-}
+bool general_body(const elliptic_plant& plant) { return plant.blend == 1.0 && !detail::spherical(plant.body); }
 
 constexpr const char* frozen_start = "the frozen linearisation's optimum";
 
@@ -407,21 +400,17 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_time_optimal(const elliptic_plant& 
   // switching-time Newton; on a circular orbit the shooting then only re-verifies it on the
   // time-varying plant), directly or by the homotopy in the rate with the inertia held, where the
   // blend homotopy from the sphere can stop short.
+  std::optional<ltv_outcome<elliptic_roll_yaw>> r;
   if (general_body(plant)) {
     const auto frozen = roll_yaw_time_optimal(frozen_roll_yaw(plant), x0, out.constant_rate.arcs);
-    if (frozen.summary.status == solve::status::optimal) {
-      const auto r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, detail::bang_bang_laws(), true,
-                                                           frozen.settling_time, frozen.costate0, frozen_start);
-      if (r.summary.status == solve::status::optimal) {
-        out.exact = roll_yaw_of(r, plant, x0, false);
-        return out;
-      }
-    }
+    if (frozen.summary.status == solve::status::optimal)
+      r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, detail::bang_bang_laws(), true,
+                                                frozen.settling_time, frozen.costate0, frozen_start);
   }
-  const auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, detail::bang_bang_laws(), true,
-                                                       out.constant_rate.settling_time,
-                                                       out.constant_rate.costate0);
-  out.exact = roll_yaw_of(r, plant, x0, false);
+  if (!r || r->summary.status != solve::status::optimal)
+    r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, detail::bang_bang_laws(), true,
+                                              out.constant_rate.settling_time, out.constant_rate.costate0);
+  out.exact = roll_yaw_of(*r, plant, x0, false);
   return out;
 }
 
@@ -450,33 +439,28 @@ elliptic_roll_yaw_solution elliptic_roll_yaw_fuel_optimal(const elliptic_plant& 
     if (at_minimum) s.mode = fuel_optimal_mode_label(s.arcs);
     return out;
   }
+  std::optional<ltv_outcome<elliptic_roll_yaw>> r;
   if (general_body(plant)) {
     const auto frozen = roll_yaw_fuel_optimal(frozen_roll_yaw(plant), x0, T,
                                               out.constant_rate.summary.status == solve::status::optimal
                                                   ? out.constant_rate.arcs
                                                   : std::vector<jets_arc>{},
                                               fastest.arcs);
-    if (frozen.summary.status == solve::status::optimal && !frozen.singular) {
-      const auto r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, roll_yaw_on_off, false, T,
-                                                           frozen.costate0, frozen_start);
-      if (r.summary.status == solve::status::optimal) {
-        const double Tmin = s.min_settling_time;
-        s = roll_yaw_of(r, plant, x0, true);
-        s.settling_time = T;
-        s.min_settling_time = Tmin;
-        return out;
-      }
-    }
+    if (frozen.summary.status == solve::status::optimal && !frozen.singular)
+      r = shoot_time_varying<elliptic_roll_yaw>(held_inertia(plant), x0, roll_yaw_on_off, false, T, frozen.costate0,
+                                                frozen_start);
   }
-  // A singular constant-rate optimum (|p2| = |p4| = 1) is no start for the bang-off-bang shooting.
-  std::optional<Eigen::Vector4d> guess;
-  if (out.constant_rate.summary.status == solve::status::optimal && !out.constant_rate.singular)
-    guess = out.constant_rate.costate0;
-  auto r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, guess);
-  if (r.summary.status != solve::status::optimal && guess)
-    r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, std::nullopt);
+  if (!r || r->summary.status != solve::status::optimal) {
+    // A singular constant-rate optimum (|p2| = |p4| = 1) is no start for the bang-off-bang shooting.
+    std::optional<Eigen::Vector4d> guess;
+    if (out.constant_rate.summary.status == solve::status::optimal && !out.constant_rate.singular)
+      guess = out.constant_rate.costate0;
+    r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, guess);
+    if (r->summary.status != solve::status::optimal && guess)
+      r = shoot_time_varying<elliptic_roll_yaw>(plant, x0, roll_yaw_on_off, false, T, std::nullopt);
+  }
   const double Tmin = s.min_settling_time;
-  s = roll_yaw_of(r, plant, x0, true);
+  s = roll_yaw_of(*r, plant, x0, true);
   s.settling_time = T;
   s.min_settling_time = Tmin;
   return out;

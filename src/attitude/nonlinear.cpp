@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "primer/attitude/detail/linear_blocks.hpp"
 #include "primer/attitude/detail/receding_horizon.hpp"
 #include "primer/error.hpp"
 #include "primer/orbit/kepler.hpp"
@@ -326,26 +327,9 @@ auto jets_plant(const rigid_body& body, const plant_options& options) {
 
 namespace {
 
-// The roll/yaw (x1..x4) and pitch (x5, x6) blocks of the body's linearisation at tau (jacobian;
-// the elliptic forcing f0 left out, the rate frozen).
-struct linear_blocks {
-  solve::lti_model<4, 2> roll_yaw;
-  solve::lti_model<2, 1> pitch;
-};
-linear_blocks blocks_of(const rigid_body& body, double tau) {
-  const linear_plant lin = linearise(body, tau);
-  linear_blocks m;
-  m.roll_yaw.a = lin.a.topLeftCorner<4, 4>();
-  m.roll_yaw.b = lin.b.topLeftCorner<4, 2>();
-  m.pitch.a = lin.a.bottomRightCorner<2, 2>();
-  m.pitch.b = lin.b.block<2, 1>(4, 2);
-  return m;
-}
-
-// The linearisation is eqs. (1.9)-(1.10) exactly.
-bool spherical(const rigid_body& body) {
-  return body.inertia_b == 1.0 && body.inertia_c == 1.0 && !body.gravity_gradient;
-}
+using detail::blocks_of;
+using detail::linear_blocks;
+using detail::spherical;
 
 pitch_solution pitch_at_rest() {
   pitch_solution pt;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "primer/attitude/detail/linear_blocks.hpp"
 #include "primer/attitude/elliptic.hpp"
 #include "primer/attitude/nonlinear.hpp"
 #include "primer/attitude/pitch.hpp"
@@ -399,9 +400,8 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
   // the time-varying solvers of section 1.7 (elliptic.hpp). spherical, or a body whose
   // linearisation is eqs. (1.9)-(1.10) (A = B = C, no gravity gradient, circular orbit): the seed's
   // eqs. (1.9)-(1.10) at the rate c, by the closed-form solvers.
-  const bool seed_model = o.loop_model == "spherical" ||
-                          (o.body.inertia_b == 1.0 && o.body.inertia_c == 1.0 && !o.body.gravity_gradient &&
-                           o.body.orbit.eccentricity == 0.0);
+  const bool seed_model =
+      o.loop_model == "spherical" || (detail::spherical(o.body) && o.body.orbit.eccentricity == 0.0);
   r.fields["loop_model"] = o.loop_model;
   const bool fuel_problem = o.crit == "fuel";
   const Eigen::Vector4d x_ry = x0.head<4>();
@@ -412,20 +412,12 @@ io::report six_axis_report(const six_axis_options& o, const std::vector<double>&
     ry = fuel_problem ? roll_yaw_fuel_optimal(x_ry, o.c, o.T) : roll_yaw_time_optimal(x_ry, o.c);
     p = fuel_problem ? pitch_fuel_optimal(x0(4), x0(5), o.T) : pitch_time_optimal(x0(4), x0(5));
   } else {
+    // (An axis at rest is settled at tau = 0: the solvers return that themselves.)
     const elliptic_plant plant = plant_from(o.body, 0.0);
-    auto at_rest = [](auto s) {
-      s.summary.status = solve::status::optimal;
-      s.summary.reason = "at rest";
-      return s;
-    };
-    // A time-optimal axis at rest has settled at tau = 0 (the origin of its unforced linearisation).
-    const bool forced = o.body.orbit.eccentricity != 0.0;
-    ry = !fuel_problem && x_ry.isZero(0.0) ? at_rest(roll_yaw_solution{})
-         : fuel_problem                   ? elliptic_roll_yaw_fuel_optimal(plant, x_ry, o.T).exact
-                                          : elliptic_roll_yaw_time_optimal(plant, x_ry).exact;
-    p = !fuel_problem && !forced && x_p.isZero(0.0) ? at_rest(pitch_solution{})
-        : fuel_problem                            ? elliptic_pitch_fuel_optimal(plant, x_p, o.T).exact
-                                                  : elliptic_pitch_time_optimal(plant, x_p).exact;
+    ry = fuel_problem ? elliptic_roll_yaw_fuel_optimal(plant, x_ry, o.T).exact
+                      : elliptic_roll_yaw_time_optimal(plant, x_ry).exact;
+    p = fuel_problem ? elliptic_pitch_fuel_optimal(plant, x_p, o.T).exact
+                     : elliptic_pitch_time_optimal(plant, x_p).exact;
   }
   r.summary = combine_axes(ry.summary, p.summary);
   if (fuel_problem) {
