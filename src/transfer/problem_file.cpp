@@ -254,8 +254,10 @@ linear_parameters linear_parameters_of(const orbit_elements& from, const orbit_e
 // (lengths a0: the rotating frame's J, in units of l = a0 (1 - e0^2), times (1 - e0^2)^2), and
 // J_linear / J_nonlinear - 1 when the nonlinear J is known. With own_optimum (tau0: optimal),
 // each theory's own optimal departure beside it: `optimum` {tau0, cost, relative_error against
-// the nonlinear optimum}, the global minimum over tau0 in [0, 2 pi) of that theory's J
-// (minimise_periodic: a 48-point scan, Brent at every local minimum).
+// the nonlinear optimum}, by the search that theory's own `tau0: optimal` runs (departure.hpp:
+// elliptic_linear_departure; optimal_departure on the rotating frame's transition table;
+// minimise_periodic on the seed expansion's J and on eq. 3.74 for the elements), its cost the
+// theory's J there.
 io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, double cost, bool own_optimum) {
   const linear_parameters q = linear_parameters_of(pb.initial_orbit, pb.target_orbit);
   const double l_over_a0 = 1.0 - q.eps0 * q.eps0;
@@ -271,14 +273,24 @@ io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, doubl
     return e;
   };
   const double inf = std::numeric_limits<double>::infinity();
-  using theory = std::function<double(double tau0)>;  // J at tau0, +inf when not solved
-  std::vector<std::pair<const char*, theory>> theories;
-  theories.emplace_back("elliptic_linear", [&](double tau0) {
-    nonlinear_problem p = pb;
-    p.tau0 = tau0;
-    const elliptic_linear_solution th = solve_elliptic_linear(p, false);
-    return th.summary.status == solve::status::optimal ? th.cost : inf;
-  });
+  // A theory: its J at tau0 (+inf when not solved) and its own optimal departure (tau0, J).
+  struct theory {
+    const char* name;
+    std::function<double(double tau0)> J;
+    std::function<std::pair<double, double>()> optimum;
+  };
+  std::vector<theory> theories;
+  theories.push_back({"elliptic_linear",
+                      [&](double tau0) {
+                        nonlinear_problem p = pb;
+                        p.tau0 = tau0;
+                        const elliptic_linear_solution th = solve_elliptic_linear(p, false);
+                        return th.summary.status == solve::status::optimal ? th.cost : inf;
+                      },
+                      [&] {
+                        const elliptic_linear_departure_result d = elliptic_linear_departure(pb);
+                        return std::pair{d.tau0, d.summary.status == solve::status::optimal ? d.cost : inf};
+                      }});
   if (q.representable) {
     auto rotating = [&](double tau0) {
       rotating_frame_problem rf;
@@ -286,33 +298,54 @@ io::json linear_models_of(const nonlinear_problem& pb, double linear_cost, doubl
       rf.T = pb.T, rf.tau0 = tau0;
       return rf;
     };
-    theories.emplace_back("rotating_frame_exact", [&, rotating](double tau0) {
-      const rotating_frame_solution x = solve_rotating_frame(rotating(tau0));
-      return x.summary.status == solve::status::optimal ? x.cost * l_over_a0 * l_over_a0 : inf;
-    });
-    theories.emplace_back("rotating_frame_seed", [&, rotating](double tau0) {
+    auto seed = [&, rotating](double tau0) {
       const seed_expansion_solution x = solve_seed_expansion(rotating(tau0));
       return x.summary.status == solve::status::optimal ? x.cost * l_over_a0 * l_over_a0 : inf;
-    });
-    theories.emplace_back("elements", [&](double tau0) {
+    };
+    auto elements = [&](double tau0) {
       element_problem ep;
       ep.lambda = q.a_ratio, ep.eps0 = q.eps0, ep.E = q.E, ep.omega_f = q.omega_f, ep.i_f = q.i_f;
       ep.Omega_f = q.Omega_f, ep.T = pb.T, ep.tau0 = tau0;
-      const element_solution y = solve_elements(ep);
+      return ep;
+    };
+    theories.push_back({"rotating_frame_exact",
+                        [&, rotating](double tau0) {
+                          const rotating_frame_solution x = solve_rotating_frame(rotating(tau0));
+                          return x.summary.status == solve::status::optimal ? x.cost * l_over_a0 * l_over_a0 : inf;
+                        },
+                        [&, rotating] {
+                          const departure_result d = optimal_departure(rotating(0.0));
+                          return std::pair{d.tau0, d.summary.status == solve::status::optimal
+                                                       ? d.cost * l_over_a0 * l_over_a0
+                                                       : inf};
+                        }});
+    theories.push_back({"rotating_frame_seed", seed, [seed] {
+                          const periodic_minimum m = minimise_periodic(seed, 2.0 * pi);
+                          return std::pair{m.argument, m.value};
+                        }});
+    auto element_J = [&, elements](double tau0) {
+      const element_solution y = solve_elements(elements(tau0));
       return y.summary.status == solve::status::optimal ? y.cost : inf;  // u = A / (a0 n^2) already
-    });
+    };
+    theories.push_back({"elements", element_J, [elements, element_J] {
+                          const double tau0 =
+                              minimise_periodic([&](double t) { return element_cost_closed_form(elements(t)); },
+                                                2.0 * pi)
+                                  .argument;
+                          return std::pair{tau0, element_J(tau0)};
+                        }});
   }
   io::json out = io::json::object();
   out["tschauner_hempel"] = entry(linear_cost);
-  for (const auto& [name, J] : theories) {
-    io::json e = entry(J(pb.tau0));
+  for (const auto& t : theories) {
+    io::json e = entry(t.J(pb.tau0));
     if (own_optimum) {
-      const periodic_minimum m = minimise_periodic(J, 2.0 * pi);
-      e["optimum"] = {{"tau0", m.argument},
-                      {"cost", std::isfinite(m.value) ? io::json(m.value) : io::json(nullptr)},
-                      {"relative_error", std::isfinite(m.value) ? relative(m.value) : io::json(nullptr)}};
+      const auto [tau0, J] = t.optimum();
+      e["optimum"] = {{"tau0", tau0},
+                      {"cost", std::isfinite(J) ? io::json(J) : io::json(nullptr)},
+                      {"relative_error", std::isfinite(J) ? relative(J) : io::json(nullptr)}};
     }
-    out[name] = e;
+    out[t.name] = e;
   }
   for (const char* name : {"rotating_frame_exact", "rotating_frame_seed", "elements"})
     if (!out.contains(name)) out[name] = entry(std::nullopt);
