@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "primer/error.hpp"
+#include "primer/ode/clocked.hpp"
 #include "primer/pmp/extremal.hpp"
 #include "primer/solve/nonlinear.hpp"
 #include "primer/thrust/orbital_linear.hpp"
@@ -316,28 +317,6 @@ ode::hybrid_options propagation(double rtol, bool keep, double fraction) {
   return o;
 }
 
-// F's system with its switches at given values of the independent variable instead of at the
-// events of the switching function (the scheduled shooting, below): in the mode it leaves, switch
-// j's guard is the clock times[j] - s (elsewhere a constant); the modes are those held.
-// Held by value: the dense output of a kept segment calls rhs after the propagation has returned.
-template <class Sys>
-struct clocked {
-  static constexpr int dim = 10;
-  Sys sys;
-  std::vector<int> modes;
-  std::vector<double> times;
-  template <class S>
-  Eigen::Matrix<S, 10, 1> rhs(int mode, const S& s, const Eigen::Matrix<S, 10, 1>& z) const {
-    return sys.rhs(mode, s, z);
-  }
-  [[nodiscard]] int guard_count(int) const { return static_cast<int>(modes.size()) - 1; }
-  template <class S>
-  S guard(int mode, int j, const S& s, const Eigen::Matrix<S, 10, 1>&) const {
-    return mode == modes[j] ? S(times[j]) - s : S(1.0);
-  }
-  [[nodiscard]] int next_mode(int, int j) const { return modes[j + 1]; }
-};
-
 template <class Case>
 bool propagate(const Case& c, const vecX& y, double rtol, bool keep, vec10& z0, ode::hybrid_outcome<10>& out) {
   // A trial with the end of the independent variable at or before its start is a failed evaluation
@@ -359,7 +338,10 @@ bool propagate(const Case& c, const vecX& y, double rtol, bool keep, vec10& z0, 
       prev = sk;
     }
     using sys_type = std::decay_t<decltype(c.system)>;
-    const clocked<sys_type> sys{c.system, held.modes, std::vector<double>(y.data() + held.base, y.data() + y.size())};
+    // F's system with its switches at the held values of the independent variable (the scheduled
+    // shooting, below).
+    const ode::clocked<sys_type> sys(c.system, held.modes,
+                                     std::vector<double>(y.data() + held.base, y.data() + held.base + m));
     out = ode::propagate(sys, held.modes.front(), 0.0, z0, end, o);
     if (static_cast<int>(out.switches.size()) != m) return false;
   }

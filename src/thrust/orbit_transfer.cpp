@@ -12,6 +12,7 @@
 #include <string>
 
 #include "primer/error.hpp"
+#include "primer/ode/clocked.hpp"
 #include "primer/ode/hybrid.hpp"
 #include "primer/thrust/coast_jump.hpp"
 #include "primer/solve/continuation.hpp"
@@ -549,21 +550,7 @@ class scheduled_shooting {
 // The extremal system with its switches at the times of a schedule instead of at the events of
 // the switching function (for the evidence of a scheduled solution: the arcs as solved, the
 // maximum condition then checked along them against the switching function).
-class scheduled_system : public system {
- public:
-  scheduled_system(const system& sys, schedule s) : system(sys), m_s(std::move(s)) {}
-  [[nodiscard]] int mode_at(double, const z_type&) const { return m_s.modes.front(); }
-  [[nodiscard]] int guard_count(int) const { return static_cast<int>(m_s.times.size()); }
-  // Switch j falls through zero at its time, in the mode it leaves (elsewhere a constant).
-  template <class S>
-  S guard(int mode, int j, const S& t, const Eigen::Matrix<S, 10, 1>&) const {
-    return mode == m_s.modes[j] ? S(m_s.times[j] - t) : S(1.0);
-  }
-  [[nodiscard]] int next_mode(int, int j) const { return m_s.modes[j + 1]; }
-
- private:
-  schedule m_s;
-};
+using scheduled_system = ode::clocked<system>;
 
 // The extremal of y along the arcs of s with its evidence (solve::shooting::evaluate), the
 // switching residual and the switch records from sigma (evaluate() reads both from the guards,
@@ -573,7 +560,7 @@ solve::extremal<10> scheduled_evidence(const transfer_shooting& sh, const schedu
   solve::boundary_data<n> bc;
   bc.x0 = za.head<5>();
   bc.tf = sh.tf(y);
-  const solve::shooting<scheduled_system, no_terminal> ev(scheduled_system(sh.sys(), s), no_terminal{}, bc,
+  const solve::shooting<scheduled_system, no_terminal> ev(scheduled_system(sh.sys(), s.modes, s.times), no_terminal{}, bc,
                                                           sh.propagation());
   solve::extremal<10> e = ev.evaluate(Eigen::VectorXd(za.tail<5>()));
   e.switching_residual = 0.0;
