@@ -41,6 +41,32 @@ void bm_circle_cost_eq375(benchmark::State& state) {
 }
 BENCHMARK(bm_circle_cost_eq375);
 
+// One period of [Phi; W] of eq. 3.11 (eps = 0.2, from tau = 1): the Taylor series of order 28 the
+// engine uses for harmonic models (ode/series.hpp) against the RKF7(8) path on the same equations
+// (a(tau), b(tau) only), both at the engine's default settings.
+struct in_plane_by_rkf78 {
+  static constexpr int state_dim = 4, control_dim = 2;
+  explicit in_plane_by_rkf78(double eps) : m(eps) {}
+  rotating_frame_in_plane m;
+  [[nodiscard]] matrix<4, 4> a(double tau) const { return m.a(tau); }
+  [[nodiscard]] matrix<4, 2> b(double tau) const { return m.b(tau); }
+};
+
+template <class Model>
+void bm_transition(benchmark::State& state) {
+  const Model model(0.2);
+  matrix<4, 4> phi, w;
+  for (auto _ : state) {
+    detail::integrate_transition(model, 1.0, 1.0 + 2.0 * pi, lq_options{}.integration, phi, w);
+    benchmark::DoNotOptimize(w);
+  }
+}
+struct in_plane_by_series : rotating_frame_in_plane {
+  using rotating_frame_in_plane::rotating_frame_in_plane;
+};
+BENCHMARK(bm_transition<in_plane_by_series>)->Unit(benchmark::kMicrosecond);
+BENCHMARK(bm_transition<in_plane_by_rkf78>)->Unit(benchmark::kMicrosecond);
+
 void bm_rotating_frame_solve_planar(benchmark::State& state) {
   const auto p = planar(static_cast<double>(state.range(0)) * pi / 4);
   for (auto _ : state) benchmark::DoNotOptimize(solve_rotating_frame(p).cost);

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <random>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "primer/transfer/lq.hpp"
 #include "support/errors.hpp"
 #include "support/tolerance.hpp"
@@ -253,6 +255,116 @@ TEST(LinearQuadratic, PeriodicCompositionAgreesWithOneIntegrationOverTheWholeSpa
     EXPECT_TRUE(near(composed.cost, direct.cost, 1e-10)) << composed.cost << " vs " << direct.cost;
     // The check propagation (one integration over the whole span) meets the composed solution's target.
     EXPECT_LT(composed.terminal_residual, 1e-9);
+  }
+}
+
+// A first-harmonic model (harmonic_model: Taylor series) of 3 states and 2 controls, and the same
+// equations hidden from the engine's series path (a(tau), b(tau) only: the RKF7(8) path).
+struct harmonic3 {
+  static constexpr int state_dim = 3, control_dim = 2;
+  double e = 0.7;
+  [[nodiscard]] harmonic_coefficients<3, 2> harmonics() const {
+    harmonic_coefficients<3, 2> h;
+    h.a0 << 0.0, 1.0, 0.0, -1.0, 0.0, 0.5, 0.3, 0.0, -0.2;
+    h.a_cos << 0.0, 0.0, 0.0, e, 0.0, 0.0, 0.0, 2.0 * e, 0.0;
+    h.a_sin << 0.0, 0.0, -e, 0.0, 0.0, 0.0, 1.5 * e, 0.0, 0.0;
+    h.b << 0.0, 0.0, 1.0, 0.0, 0.0, 1.0;
+    return h;
+  }
+  [[nodiscard]] matrix<3, 3> a(double tau) const { return harmonics().a(tau); }
+  [[nodiscard]] matrix<3, 2> b(double) const { return harmonics().b; }
+};
+template <class Model>
+struct hidden_harmonics {
+  static constexpr int state_dim = Model::state_dim, control_dim = Model::control_dim;
+  Model m;
+  [[nodiscard]] auto a(double tau) const { return m.a(tau); }
+  [[nodiscard]] auto b(double tau) const { return m.b(tau); }
+};
+
+// Phi and W by Taylor series against the matrix exponential (e = 0: constant A; W from Van Loan's
+// block exponential exp([[A, B B^T], [0, -A^T]] T) = [[e^{AT}, G], [0, e^{-A^T T}]], W = G e^{A^T T})
+// and against the RKF7(8) integration at rtol 1e-13 (e = 0.7, 1.4: time-varying).
+TEST(LinearQuadratic, HarmonicSeriesAgreesWithTheMatrixExponentialAndWithRkf78) {
+  static_assert(harmonic_model<harmonic3> && !harmonic_model<hidden_harmonics<harmonic3>>);
+  primer::ode::options tight;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-14;
+  for (double T : {0.4, 3.0, 7.5}) {
+    const harmonic3 model{0.0};
+    matrix<3, 3> phi, w;
+    ASSERT_TRUE(primer::transfer::detail::integrate_transition(model, 0.8, 0.8 + T, tight, phi, w));
+    const auto h = model.harmonics();
+    Eigen::Matrix<double, 6, 6> vl = Eigen::Matrix<double, 6, 6>::Zero();
+    vl.topLeftCorner<3, 3>() = h.a0;
+    vl.topRightCorner<3, 3>() = h.b * h.b.transpose();
+    vl.bottomRightCorner<3, 3>() = -h.a0.transpose();
+    const Eigen::Matrix<double, 6, 6> ex = (vl * T).exp();
+    const matrix<3, 3> phi_x = ex.topLeftCorner<3, 3>();
+    const matrix<3, 3> w_x = ex.topRightCorner<3, 3>() * phi_x.transpose();
+    EXPECT_LT((phi - phi_x).norm() / phi_x.norm(), 1e-13) << "T = " << T;
+    EXPECT_LT((w - w_x).norm() / w_x.norm(), 1e-13) << "T = " << T;
+  }
+  double worst = 0.0;
+  for (double e : {0.7, 1.4})
+    for (auto [t0, T] : {std::pair{0.3, 0.5}, std::pair{2.0, 6.0}, std::pair{-1.0, 13.0}}) {
+      const harmonic3 model{e};
+      matrix<3, 3> phi, w, phi_r, w_r;
+      ASSERT_TRUE(primer::transfer::detail::integrate_transition(model, t0, t0 + T, tight, phi, w));
+      ASSERT_TRUE(primer::transfer::detail::integrate_transition(hidden_harmonics<harmonic3>{model}, t0,
+                                                                 t0 + T, tight, phi_r, w_r));
+      worst = std::max({worst, (phi - phi_r).norm() / phi_r.norm(), (w - w_r).norm() / w_r.norm()});
+      // The solve and its check propagation (series) against the RKF7(8) solve: J, the path inside
+      // the span and the control.
+      lq_problem<3> pb;
+      pb.tau0 = t0;
+      pb.T = T;
+      pb.x0 << 0.1, -0.2, 0.05;
+      pb.c = Eigen::Matrix3d::Identity();
+      pb.d = matrix<3>(0.3, 0.0, -0.1);
+      pb.dq.resize(3, 0);
+      lq_options o;
+      o.integration = tight;
+      const auto s = solve_lq(model, pb, o);
+      const auto r = solve_lq(hidden_harmonics<harmonic3>{model}, pb, o);
+      ASSERT_EQ(s.summary.status, primer::solve::status::optimal) << s.summary.reason;
+      // Both solves lose digits with the reduced Gramian's condition number (up to 9e4 at e = 1.4,
+      // T = 13, where the RKF7(8) check misses by 1.6e-10 and the series check by 2e-11).
+      const double k = s.gramian_condition;
+      EXPECT_TRUE(near(s.cost, r.cost, 1e-13 * k)) << "cond " << k;
+      EXPECT_LT(s.terminal_residual, 1e-14 * k * pb.d.norm());
+      EXPECT_LT(s.cost_residual, 1e-14 * k);
+      for (int i = 1; i < 10; ++i) {
+        const double tau = t0 + T * i / 10.0;
+        EXPECT_LT((s.state(tau) - r.state(tau)).norm(), 1e-10 * (1.0 + r.state(tau).norm())) << tau;
+        EXPECT_LT((s.control(tau) - r.control(tau)).norm(), 1e-10 * (1.0 + r.control(tau).norm()))
+            << tau;
+      }
+    }
+  std::printf("[ measured ] series vs RKF7(8) at rtol 1e-13: max relative |dPhi|, |dW| %.2e\n", worst);
+  EXPECT_LT(worst, 1e-11);
+}
+
+// The transition table of a harmonic model (series, polynomial dense output) against that of the
+// same equations by RKF7(8), and against a direct integration of each window.
+TEST(TransitionTable, HarmonicSeriesWindowsAgreeWithRkf78) {
+  const harmonic3 model{0.7};
+  primer::ode::options tight;
+  tight.rtol = 1e-13;
+  tight.atol = 1e-14;
+  const transition_table<harmonic3> table(model, -1.0, 12.0, tight);
+  const transition_table<hidden_harmonics<harmonic3>> reference({model}, -1.0, 12.0, tight);
+  ASSERT_TRUE(table.ok() && reference.ok());
+  for (auto [t0, t1] : {std::pair{-1.0, 12.0}, std::pair{0.5, 4.5}, std::pair{3.0, 9.7},
+                        std::pair{6.1, 7.3}}) {
+    matrix<3, 3> phi, w, phi_r, w_r, phi_d, w_d;
+    table.window(t0, t1, phi, w);
+    reference.window(t0, t1, phi_r, w_r);
+    ASSERT_TRUE(primer::transfer::detail::integrate_transition(model, t0, t1, tight, phi_d, w_d));
+    EXPECT_LT((phi - phi_r).norm() / phi_r.norm(), 1e-11) << t0 << " " << t1;
+    EXPECT_LT((w - w_r).norm() / w_r.norm(), 1e-10) << t0 << " " << t1;
+    EXPECT_LT((phi - phi_d).norm() / phi_d.norm(), 1e-11) << t0 << " " << t1;
+    EXPECT_LT((w - w_d).norm() / w_d.norm(), 1e-10) << t0 << " " << t1;
   }
 }
 

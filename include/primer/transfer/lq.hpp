@@ -14,16 +14,20 @@
 //     C Phi x0 + G nu = d + D q,   D^T nu = 0,   G = C W C^T,   J = nu^T G nu / 2.
 // It is solved by the null-space method: D = Q [R; 0], nu = N y with N the last k - r columns of
 // Q, (N^T G N) y = N^T (d - C Phi x0) (the reduced Gramian), then q from R q = Q1^T (G nu - d +
-// C Phi x0). No series: Phi and W come either from integrating
+// C Phi x0). No series in eps (the seed's expansion): Phi and W come either from integrating
 //     Phi' = A Phi, Phi(tau0) = I;   W' = A W + W A^T + B B^T, W(tau0) = 0
-// with the RKF7(8) integrator of ode/integrator.hpp, or, when the model supplies a closed-form
-// transition(t, s) = Phi(t, s), from it with W by composite Gauss-Legendre quadrature.
+// with the RKF7(8) integrator of ode/integrator.hpp, or by Taylor series of order 28
+// (ode/series.hpp) when the coefficients are a first harmonic in tau (harmonic_model, as eqs.
+// 3.11-3.12 are), or, when the model supplies a closed-form transition(t, s) = Phi(t, s), from it
+// with W by composite Gauss-Legendre quadrature.
 //
 // Quality: the solution is then propagated independently as the Hamiltonian system [x; p; j]
-// (j' = |u|^2 / 2) from (x0, p(tau0) = Phi^T C^T nu), and reports the terminal residual
-// |C x(tauf) - d - D q| of that propagation, the transversality residual |D^T nu| with nu
-// recovered from the propagated p(tauf), the relative difference between the quadrature and
-// the algebraic cost, and the condition number of the reduced Gramian. A singular reduced
+// (j' = |u|^2 / 2) from (x0, p(tau0) = Phi^T C^T nu), by the same integrator as [Phi; W] but on
+// other equations (the Hamiltonian system, not the matrix equations), over the whole span (no
+// periodic composition), and reports the terminal residual |C x(tauf) - d - D q| of that
+// propagation, the transversality residual |D^T nu| with nu recovered from the propagated
+// p(tauf), the relative difference between the quadrature and the algebraic cost, and the
+// condition number of the reduced Gramian. A singular reduced
 // Gramian (uncontrollable directions, or free parameters that do not enter) is a status, not a
 // NaN: the minimum-norm solution is returned as optimal when the target is nevertheless
 // reachable, else the status is infeasible with J = +inf (the infimum over an empty set).
@@ -31,8 +35,11 @@
 // Models: anything with `static constexpr int state_dim, control_dim;` and
 // `a(double tau) -> Matrix<n, n>`, `b(double tau) -> Matrix<n, m>`; optionally
 // `transition(double t, double s) -> Matrix<n, n>` (Phi(t, s)), or `period() -> double` (A and B
-// periodic: Phi and W composed from one period's, so the integration spans at most one period).
+// periodic: Phi and W composed from one period's, so the integration spans at most one period),
+// and `harmonics() -> harmonic_coefficients<n, m>` (A a first harmonic in tau, B constant:
+// integrated by Taylor series).
 #include <Eigen/Dense>
+#include <array>
 #include <boost/math/quadrature/gauss.hpp>
 #include <chrono>
 #include <cmath>
@@ -40,9 +47,11 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "primer/error.hpp"
 #include "primer/ode/integrator.hpp"
+#include "primer/ode/series.hpp"
 #include "primer/solve/summary.hpp"
 
 namespace primer::transfer {
@@ -70,6 +79,29 @@ concept closed_form_transition = linear_model<M> && requires(const M& m, double 
 template <class M>
 concept periodic_model = linear_model<M> && requires(const M& m) {
   { m.period() } -> std::convertible_to<double>;
+};
+
+// Coefficients that are a first harmonic in tau: A(tau) = a0 + cos(tau) a_cos + sin(tau) a_sin,
+// B(tau) = b (constant), as in eqs. 3.11-3.12.
+template <int N, int M>
+struct harmonic_coefficients {
+  matrix<N, N> a0 = matrix<N, N>::Zero(), a_cos = matrix<N, N>::Zero(),
+               a_sin = matrix<N, N>::Zero();
+  matrix<N, M> b = matrix<N, M>::Zero();
+  [[nodiscard]] matrix<N, N> a(double tau) const {
+    return a0 + std::cos(tau) * a_cos + std::sin(tau) * a_sin;
+  }
+};
+
+// A model with such coefficients (its a(tau), b(tau) must equal harmonics().a(tau), .b): Phi, W,
+// the check propagation and the transition table are integrated by Taylor series, whose
+// coefficients the harmonic form gives exactly (detail::transition_recurrence,
+// hamiltonian_recurrence, table_recurrence).
+template <class M>
+concept harmonic_model = linear_model<M> && requires(const M& m) {
+  {
+    m.harmonics()
+  } -> std::convertible_to<harmonic_coefficients<M::state_dim, M::control_dim>>;
 };
 
 // Terminal conditions and data of one LQ problem.
@@ -107,7 +139,9 @@ struct lq_problem {
 };
 
 struct lq_options {
-  // Integration of [Phi; W] and of the Hamiltonian check.
+  // Integration of [Phi; W] and of the Hamiltonian check by RKF7(8). Harmonic models take the
+  // Taylor series instead (order 28, truncation 1e-15 per step: Phi and W to about 1e-14), and of
+  // these settings only max_steps applies to them.
   ode::options integration = [] {
     ode::options o;
     // 1e-12 puts W within about 1e-14 relative of the 1e-13 result (rotating frame, T = pi) at 3/4
@@ -177,18 +211,133 @@ struct lq_solution {
   [[nodiscard]] matrix<N> state(double tau) const { return path(tau).template head<N>(); }
   [[nodiscard]] matrix<N> costate(double tau) const { return path(tau).template segment<N>(N); }
 
-  // Internal: set by solve_lq.
-  std::shared_ptr<const ode::dense_trajectory<2 * N + 1>> m_path;
+  // Internal: set by solve_lq ([x; p; j] of the check propagation at tau, and B(tau)).
+  std::function<matrix<2 * N + 1>(double)> m_path;
   std::function<matrix<N, M>(double)> m_input;
 
  private:
   [[nodiscard]] matrix<2 * N + 1> path(double tau) const {
     if (!m_path) throw std::logic_error("lq_solution: no trajectory (solved with verify = false)");
-    return m_path->state(tau);
+    return m_path(tau);
   }
 };
 
 namespace detail {
+
+// Order of the Taylor series of harmonic models (ode/series.hpp).
+constexpr int series_order = 28;
+
+// Taylor coefficients of cos s (even j: (-1)^(j/2) / j!) and sin s (odd j: (-1)^((j-1)/2) / j!).
+constexpr std::array<double, series_order + 1> trig_series = [] {
+  std::array<double, series_order + 1> t{};
+  double f = 1.0;
+  for (int j = 0; j <= series_order; ++j) {
+    if (j > 0) f /= j;
+    t[j] = ((j / 2) % 2 == 0 ? 1.0 : -1.0) * f;
+  }
+  return t;
+}();
+
+// The harmonic coefficients about the expansion point t: A(t + s) = a0 + cos s cr + sin s sr, and
+// the convolutions of the series c with those of cos s (even) and sin s (odd), order k.
+template <int N, int M>
+struct harmonic_expansion {
+  explicit harmonic_expansion(const harmonic_coefficients<N, M>& coefficients)
+      : h(coefficients), bb(h.b * h.b.transpose()) {}
+  harmonic_coefficients<N, M> h;
+  matrix<N, N> bb;
+  matrix<N, N> cr = matrix<N, N>::Zero(), sr = matrix<N, N>::Zero();
+
+  void start(double t) {
+    const double c = std::cos(t), s = std::sin(t);
+    cr = c * h.a_cos + s * h.a_sin;
+    sr = c * h.a_sin - s * h.a_cos;
+  }
+  template <int D>
+  static void convolve(int k, std::span<const ode::vec<D>> c, ode::vec<D>& even, ode::vec<D>& odd) {
+    even = c[k];
+    odd.setZero();
+    for (int j = 2; j <= k; j += 2) even += trig_series[j] * c[k - j];
+    for (int j = 1; j <= k; j += 2) odd += trig_series[j] * c[k - j];
+  }
+};
+
+// Series recurrence of [Phi; W] (column-major blocks): Phi' = A Phi, W' = A W + W A^T + B B^T.
+template <int N, int M>
+struct transition_recurrence : harmonic_expansion<N, M> {
+  using harmonic_expansion<N, M>::harmonic_expansion;
+  static constexpr int dim = 2 * N * N;
+  using mat = matrix<N, N>;
+  void next(int k, std::span<const ode::vec<dim>> c, ode::vec<dim>& out) const {
+    ode::vec<dim> ev, od;
+    this->convolve(k, c, ev, od);
+    const double inv = 1.0 / (k + 1);
+    Eigen::Map<const mat> pk(c[k].data()), wk(c[k].data() + N * N);
+    Eigen::Map<const mat> pe(ev.data()), we(ev.data() + N * N), po(od.data()), wo(od.data() + N * N);
+    Eigen::Map<mat> dp(out.data()), dw(out.data() + N * N);
+    dp.noalias() = this->h.a0 * pk;
+    dp.noalias() += this->cr * pe;
+    dp.noalias() += this->sr * po;
+    dp *= inv;
+    mat m;
+    m.noalias() = this->h.a0 * wk;
+    m.noalias() += this->cr * we;
+    m.noalias() += this->sr * wo;
+    dw = (m + m.transpose()) * inv;
+    if (k == 0) dw += this->bb;
+  }
+};
+
+// Series recurrence of the check's Hamiltonian system [x; p; j]: x' = A x + B B^T p,
+// p' = -A^T p, j' = |B^T p|^2 / 2 (the last by the Cauchy product of u = B^T p).
+template <int N, int M>
+struct hamiltonian_recurrence : harmonic_expansion<N, M> {
+  using harmonic_expansion<N, M>::harmonic_expansion;
+  static constexpr int dim = 2 * N + 1;
+  std::array<matrix<M>, series_order + 1> u{};
+  void next(int k, std::span<const ode::vec<dim>> c, ode::vec<dim>& out) {
+    ode::vec<dim> ev, od;
+    this->convolve(k, c, ev, od);
+    const double inv = 1.0 / (k + 1);
+    const matrix<N> pk = c[k].template segment<N>(N);
+    u[k] = this->h.b.transpose() * pk;
+    out.template head<N>() = (this->h.a0 * c[k].template head<N>() + this->cr * ev.template head<N>() +
+                              this->sr * od.template head<N>() + this->bb * pk) *
+                             inv;
+    out.template segment<N>(N) =
+        -(this->h.a0.transpose() * pk + this->cr.transpose() * ev.template segment<N>(N) +
+          this->sr.transpose() * od.template segment<N>(N)) *
+        inv;
+    double uu = 0.0;
+    for (int i = 0; i <= k; ++i) uu += u[i].dot(u[k - i]);
+    out(2 * N) = 0.5 * uu * inv;
+  }
+};
+
+// Series recurrence of the transition table's [Psi; K] (column-major blocks): Psi' = -Psi A,
+// K' = (Psi B) (Psi B)^T (the Cauchy product of g = Psi B).
+template <int N, int M>
+struct table_recurrence : harmonic_expansion<N, M> {
+  using harmonic_expansion<N, M>::harmonic_expansion;
+  static constexpr int dim = 2 * N * N;
+  using mat = matrix<N, N>;
+  std::array<matrix<N, M>, series_order + 1> g{};
+  void next(int k, std::span<const ode::vec<dim>> c, ode::vec<dim>& out) {
+    ode::vec<dim> ev, od;
+    this->convolve(k, c, ev, od);
+    const double inv = 1.0 / (k + 1);
+    Eigen::Map<const mat> psi(c[k].data()), pe(ev.data()), po(od.data());
+    Eigen::Map<mat> dpsi(out.data()), dk(out.data() + N * N);
+    g[k].noalias() = psi * this->h.b;
+    dpsi.noalias() = -psi * this->h.a0;
+    dpsi.noalias() -= pe * this->cr;
+    dpsi.noalias() -= po * this->sr;
+    dpsi *= inv;
+    dk.setZero();
+    for (int i = 0; i <= k; ++i) dk.noalias() += g[i] * g[k - i].transpose();
+    dk *= inv;
+  }
+};
 
 // Phi(tauf, tau0) and W(tauf) by integrating the matrix equations.
 template <linear_model Model>
@@ -197,6 +346,17 @@ bool integrate_transition(const Model& model, double tau0, double tauf, const od
                           matrix<Model::state_dim, Model::state_dim>& w) {
   constexpr int n = Model::state_dim;
   constexpr int dim = 2 * n * n;
+  if constexpr (harmonic_model<Model>) {
+    transition_recurrence<n, Model::control_dim> rec(model.harmonics());
+    matrix<dim> y0 = matrix<dim>::Zero();
+    Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
+    const auto out = ode::integrate_series<series_order>(rec, tau0, y0, tauf,
+                                                         {.max_steps = opt.max_steps});
+    phi = Eigen::Map<const matrix<n, n>>(out.x.data());
+    const matrix<n, n> g = Eigen::Map<const matrix<n, n>>(out.x.data() + n * n);
+    w = 0.5 * (g + g.transpose());
+    return out.status == ode::status::completed;
+  }
   auto rhs = [&model](double t, const matrix<dim>& y, matrix<dim>& dy) {
     const matrix<n, n> a = model.a(t);
     const matrix<n, Model::control_dim> b = model.b(t);
@@ -377,7 +537,8 @@ void solve_from_transition(const lq_problem<N>& pb, const lq_options& opt, const
 
 }  // namespace detail
 
-// Phi and W of every window [tau0, tauf] inside a span [tau_a, tau_b], from one integration of
+// Phi and W of every window [tau0, tauf] inside a span [tau_a, tau_b], from one integration
+// (Taylor series for a harmonic model) of
 //     Psi = Phi(tau_a, tau):  Psi' = -Psi A, Psi(tau_a) = I;   K' = Psi B B^T Psi^T, K(tau_a) = 0,
 // as Phi(tauf, tau0) = Psi(tauf)^{-1} Psi(tau0), W = Psi(tauf)^{-1} (K(tauf) - K(tau0))
 // Psi(tauf)^{-T}, evaluated on the dense output: for searches over tau0 (the optimal departure),
@@ -395,18 +556,25 @@ class transition_table {
     require_finite("transition_table", "tau_b", tau_b);
     if (!(tau_b > tau_a))
       throw_input_error("transition_table", "tau_b", "> tau_a = " + format_number(tau_a), tau_b);
-    auto rhs = [model](double t, const matrix<dim>& y, matrix<dim>& dy) {
-      const matrix<n, n> a = model.a(t);
-      const matrix<n, Model::control_dim> b = model.b(t);
-      Eigen::Map<const matrix<n, n>> psi(y.data());
-      Eigen::Map<matrix<n, n>> dpsi(dy.data()), dk(dy.data() + n * n);
-      dpsi.noalias() = -psi * a;
-      const matrix<n, Model::control_dim> g = psi * b;
-      dk.noalias() = g * g.transpose();
-    };
     matrix<dim> y0 = matrix<dim>::Zero();
     Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
-    const auto out = ode::integrate<dim>(rhs, tau_a, y0, tau_b, opt, {}, &m_traj);
+    ode::outcome<dim> out;
+    if constexpr (harmonic_model<Model>) {
+      detail::table_recurrence<n, Model::control_dim> rec(model.harmonics());
+      out = ode::integrate_series<detail::series_order>(rec, tau_a, y0, tau_b,
+                                                        {.max_steps = opt.max_steps}, &m_traj);
+    } else {
+      auto rhs = [model](double t, const matrix<dim>& y, matrix<dim>& dy) {
+        const matrix<n, n> a = model.a(t);
+        const matrix<n, Model::control_dim> b = model.b(t);
+        Eigen::Map<const matrix<n, n>> psi(y.data());
+        Eigen::Map<matrix<n, n>> dpsi(dy.data()), dk(dy.data() + n * n);
+        dpsi.noalias() = -psi * a;
+        const matrix<n, Model::control_dim> g = psi * b;
+        dk.noalias() = g * g.transpose();
+      };
+      out = ode::integrate<dim>(rhs, tau_a, y0, tau_b, opt, {}, &m_traj);
+    }
     m_ok = out.status == ode::status::completed && out.x.allFinite();
   }
   [[nodiscard]] bool ok() const { return m_ok; }
@@ -431,7 +599,10 @@ class transition_table {
   }
 
  private:
-  ode::dense_trajectory<dim> m_traj;
+  // Harmonic models: Taylor series with polynomial dense output; others: RKF7(8).
+  std::conditional_t<harmonic_model<Model>, ode::series_trajectory<dim, detail::series_order>,
+                     ode::dense_trajectory<dim>>
+      m_traj;
   bool m_ok = false;
 };
 
@@ -509,21 +680,30 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
   // the dense trajectory keeps this right-hand side for control(tau), state(tau) after the solve,
   // when the caller's model (often a temporary) is gone.
   constexpr int dim = 2 * n + 1;
-  auto rhs = [model](double t, const matrix<dim>& z, matrix<dim>& dz) {
-    const matrix<n, n> a = model.a(t);
-    const matrix<n, m> b = model.b(t);
-    const matrix<n> x = z.template head<n>();
-    const matrix<n> p = z.template segment<n>(n);
-    const matrix<m> u = b.transpose() * p;
-    dz.template head<n>() = a * x + b * u;
-    dz.template segment<n>(n) = -a.transpose() * p;
-    dz(2 * n) = 0.5 * u.squaredNorm();
-  };
   matrix<dim> z0;
   z0 << pb.x0, sol.p_initial, 0.0;
-  auto traj = std::make_shared<ode::dense_trajectory<dim>>();
-  const auto out = ode::integrate<dim>(rhs, pb.tau0, z0, sol.tauf, opt.integration, {}, traj.get());
-  sol.m_path = traj;
+  ode::outcome<dim> out;
+  if constexpr (harmonic_model<Model>) {
+    detail::hamiltonian_recurrence<n, m> rec(model.harmonics());
+    auto traj = std::make_shared<ode::series_trajectory<dim, detail::series_order>>();
+    out = ode::integrate_series<detail::series_order>(
+        rec, pb.tau0, z0, sol.tauf, {.max_steps = opt.integration.max_steps}, traj.get());
+    sol.m_path = [traj](double tau) { return traj->state(tau); };
+  } else {
+    auto rhs = [model](double t, const matrix<dim>& z, matrix<dim>& dz) {
+      const matrix<n, n> a = model.a(t);
+      const matrix<n, m> b = model.b(t);
+      const matrix<n> x = z.template head<n>();
+      const matrix<n> p = z.template segment<n>(n);
+      const matrix<m> u = b.transpose() * p;
+      dz.template head<n>() = a * x + b * u;
+      dz.template segment<n>(n) = -a.transpose() * p;
+      dz(2 * n) = 0.5 * u.squaredNorm();
+    };
+    auto traj = std::make_shared<ode::dense_trajectory<dim>>();
+    out = ode::integrate<dim>(rhs, pb.tau0, z0, sol.tauf, opt.integration, {}, traj.get());
+    sol.m_path = [traj](double tau) { return traj->state(tau); };
+  }
   if (out.status != ode::status::completed) {
     sol.summary.status = solve::status::error;
     sol.summary.reason = std::string("the check propagation failed: ") + ode::to_string(out.status);
