@@ -200,6 +200,10 @@ struct shooting_function {
   const normalised& c;
   double s;
   const ode::options& opt;
+  // Rendezvous only: finite for the continuation of the arrival point along the target orbit
+  // (l = l_from + s (c.l_body - l_from) on it), else the homotopy from O (orbit and arrival both
+  // blended from the initial orbit's O at s = 0).
+  double l_from = std::numeric_limits<double>::quiet_NaN();
 
   bool operator()(const Eigen::VectorXd& y, Eigen::VectorXd& F, Eigen::MatrixXd* jac) const {
     if (!y.allFinite()) return false;
@@ -207,9 +211,12 @@ struct shooting_function {
     // evaluations need F alone).
     const shot sh = jac ? propagate_with_sensitivity(c, y.head<6>(), opt) : propagate(c, y.head<6>(), opt);
     if (!sh.ok) return false;
-    const equinoctial q = blend(c.q0, c.q1, s);
     const bool orbit = c.kind == transfer_target::orbit;
-    const double l = orbit ? y(6) : c.l_o + s * (c.l_body - c.l_o);
+    const bool along = !orbit && std::isfinite(l_from);
+    const equinoctial q = along ? c.q1 : blend(c.q0, c.q1, s);
+    const double l = orbit   ? y(6)
+                     : along ? l_from + s * (c.l_body - l_from)
+                             : c.l_o + s * (c.l_body - c.l_o);
     const curve_point cp = point_on(q, l);
     F.resize(orbit ? 7 : 6);
     F.head<6>() = sh.z.head<6>() - cp.x;
@@ -646,11 +653,17 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   solve::summary work;  // iterations over all stages
   std::vector<std::string> stages;
   std::vector<nonlinear_extremal> tried;
-  auto newton = [&](double s, const Eigen::VectorXd& guess) {
-    auto r = damped_newton(shooting_function{c, s, opt.integration}, guess, opt.newton);
+  // Newton on the shooting function of cc at s (l_from: see shooting_function).
+  auto newton_on = [&](const normalised& cc, double l_from, double s,
+                       const Eigen::VectorXd& guess) {
+    auto r = damped_newton(shooting_function{cc, s, opt.integration, l_from}, guess, opt.newton);
     work.iterations += r.iterations;
     work.evaluations += r.evaluations;
     return r;
+  };
+  constexpr double from_o = std::numeric_limits<double>::quiet_NaN();
+  auto newton = [&](double s, const Eigen::VectorXd& guess) {
+    return newton_on(c, from_o, s, guess);
   };
   std::optional<nonlinear_solution> best;
   std::string failure;
@@ -745,19 +758,87 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   // Stage 2: homotopy in the boundary conditions from the initial orbit (a = 0) to the target,
   // when stage 1 gave no optimal solution, when the linear start is not trusted, or when asked to
   // compare.
-  if (opt.allow_continuation && (!have() || explore || opt.compare_homotopy)) {
+  // A continuation path from y0 (solved at s = 0) to s = 1 on the shooting function of cc: the
+  // homotopy from O (l_from NaN) or the arrival continuation along the target orbit from l_from.
+  auto follow = [&](const normalised& cc, double l_from, const Eigen::VectorXd& y0,
+                    const solve::continuation_options& co, const std::string& origin,
+                    const std::string& what) {
     nonlinear_extremal e;
-    e.origin = "homotopy";
-    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
-    if (orbit) y0(6) = c.l_o;
+    e.origin = origin;
     const int before = work.iterations;
-    const auto path = solve::continue_path(newton, 0.0, 1.0, y0, opt.continuation);
+    auto on = [&](double s, const Eigen::VectorXd& guess) {
+      return newton_on(cc, l_from, s, guess);
+    };
+    const auto path = solve::continue_path(on, 0.0, 1.0, y0, co);
     work.continuation_steps += path.steps;
     e.iterations = work.iterations - before;
-    stages.push_back("homotopy in the boundary conditions: " +
-                     std::to_string(path.steps) + " steps, " + std::to_string(path.failures) +
-                     " rejected, reached s = " + format_number(path.lambda));
+    stages.push_back(what + ": " + std::to_string(path.steps) + " steps, " +
+                     std::to_string(path.failures) + " rejected, reached s = " +
+                     format_number(path.lambda));
     settle(path.success, path.y, true, std::move(e));
+  };
+  if (opt.allow_continuation && (!have() || explore || opt.compare_homotopy)) {
+    Eigen::VectorXd y0 = Eigen::VectorXd::Zero(unknowns);
+    if (orbit) y0(6) = c.l_o;
+    follow(c, from_o, y0, opt.continuation, "homotopy",
+           "homotopy in the boundary conditions");
+  }
+  // Stage 3 (rendezvous): from the position-free optimum along the body's orbit. Cartesian
+  // shooting does not fix how many revolutions the vehicle makes before it meets the body, and
+  // stages 1-2 follow paths (the linear start about O, the homotopy from O to the body's branch
+  // nearest O) that can miss the cheapest: when the transfer's own drift carries the vehicle far
+  // from O, meeting the body one revolution later or earlier can cost less. The position-free
+  // optimum l* of the orbit transfer to the body's orbit (r* revolutions) has the body's arrival
+  // branches L either side of it, with about r* + (L - l*) / 2 pi revolutions; a branch no
+  // certified extremal has reached yet (within a quarter of a revolution) is reached by
+  // continuation of the arrival point along the orbit from l* to L. Branches with no positive
+  // revolutions (retrograde paths) are not modelled. No cost estimate gates the branches: the
+  // quadratic J* + kappa (L - l*)^2 / 2 (kappa = d2J/dl2 at l*) was 0.09 to 7.5 times off the J
+  // found (docs/VALIDATION.md). The linear theory's l* and revolutions screen the
+  // branches first, so the nonlinear orbit transfer is solved only when a branch is left.
+  if (!orbit && opt.allow_continuation) {
+    nonlinear_problem free = pb;
+    free.target = transfer_target::orbit;
+    auto branches = [&](double l_star, double turns_star) {
+      const double ahead = std::fmod(std::fmod(c.l_body - l_star, two_pi) + two_pi, two_pi);
+      const double above = l_star + ahead;  // the body's branch in [l*, l* + 2 pi)
+      std::vector<std::pair<double, double>> open;  // (L, revolutions)
+      for (const double L : {above, above - two_pi}) {
+        const double turns = turns_star + (L - l_star) / two_pi;
+        const bool found = std::any_of(tried.begin(), tried.end(), [&](const auto& e) {
+          return e.status == solve::status::optimal && std::abs(e.revolutions - turns) < 0.25;
+        });
+        if (!found && turns > 0.0) open.emplace_back(L, turns);
+      }
+      return open;
+    };
+    const linear_start ls = solve_linear_start(free, opt);
+    if (ls.status != solve::status::optimal ||
+        !branches(ls.arrival_longitude, ls.revolutions).empty()) {
+      const nonlinear_solution fo = solve_nonlinear(free, opt);
+      work.iterations += fo.summary.iterations;
+      work.evaluations += fo.summary.evaluations;
+      work.continuation_steps += fo.summary.continuation_steps;
+      const double l_star = c.w_target + fo.arrival_mean_anomaly;
+      if (fo.summary.status != solve::status::optimal)
+        stages.push_back("arrival continuation not started: the orbit transfer to the body's "
+                         "orbit is " + std::string(solve::to_string(fo.summary.status)));
+      else
+        for (const auto& [L, turns] : branches(l_star, fo.revolutions)) {
+          normalised at = c;
+          at.l_body = L;
+          // At most half a radian of arrival motion per step: longer steps let Newton slip onto
+          // the extremal of another branch.
+          solve::continuation_options steps = opt.continuation;
+          steps.max_step = std::min(steps.max_step, 0.5 / std::abs(L - l_star));
+          steps.initial_step = std::min(steps.initial_step, steps.max_step);
+          follow(at, l_star, fo.p0, steps, "arrival continuation",
+                 "arrival continuation along the body's orbit from the orbit transfer's optimum "
+                 "(J* = " + format_number(fo.cost) + ", " + format_number(fo.revolutions) +
+                     " revolutions) over " + format_number(L - l_star) + " rad (about " +
+                     format_number(turns) + " revolutions)");
+        }
+    }
   }
 
   nonlinear_solution sol;

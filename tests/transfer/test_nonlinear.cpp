@@ -69,6 +69,41 @@ nonlinear_problem mars_earth(double days, double tau0, bool three_d, bool circul
   return mars_earth_problem(s);
 }
 
+// The solution's control flown from x0 by Boost.Odeint's Dormand-Prince 5(4) at 1e-12 (not the
+// solver's integrator): the final state.
+vec6 flown(const nonlinear_solution& s, const vec6& x0) {
+  namespace odeint = boost::numeric::odeint;
+  using state = std::array<double, 6>;
+  state x;
+  for (int k = 0; k < 6; ++k) x[k] = x0(k);
+  auto sys = [&s](const state& y, state& dy, double t) {
+    const Eigen::Vector3d a = s.control(t);
+    const double r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2], r3 = r2 * std::sqrt(r2);
+    for (int k = 0; k < 3; ++k) {
+      dy[k] = y[3 + k];
+      dy[3 + k] = -y[k] / r3 + a(k);
+    }
+  };
+  odeint::integrate_adaptive(
+      odeint::make_controlled(1e-12, 1e-12, odeint::runge_kutta_dopri5<state>()), sys, x, s.tau0,
+      s.tauf, 1e-3);
+  vec6 xf;
+  for (int k = 0; k < 6; ++k) xf(k) = x[k];
+  return xf;
+}
+
+// J = 1/2 int |a|^2 by 64 panels of 20-point Gauss-Legendre on the sampled control.
+double quadrature_cost(const nonlinear_solution& s) {
+  boost::math::quadrature::gauss<double, 20> gl;
+  double j = 0.0;
+  constexpr int panels = 64;
+  const double h = (s.tauf - s.tau0) / panels;
+  for (int k = 0; k < panels; ++k)
+    j += gl.integrate([&s](double t) { return 0.5 * s.control(t).squaredNorm(); },
+                      s.tau0 + k * h, s.tau0 + (k + 1) * h);
+  return j;
+}
+
 // (a) As the target approaches the initial orbit along a fixed direction of elements (scale
 // lambda), J_nonlinear / J_linear - 1 = O(lambda): halving lambda halves it.
 TEST(NonlinearTransfer, TendsToTheLinearTheoryLinearlyInTheSeparation) {
@@ -99,7 +134,6 @@ TEST(NonlinearTransfer, TendsToTheLinearTheoryLinearlyInTheSeparation) {
 // momentum and eccentricity vectors from orbit::to_state) or the body's state, and J by
 // Gauss-Legendre quadrature of the sampled control equals the solver's.
 TEST(NonlinearTransfer, ControlFlownByAnotherIntegratorMeetsTheTerminalConditions) {
-  namespace odeint = boost::numeric::odeint;
   nonlinear_problem orbit_pb = mars_earth(150.0, 2.0, true, false);
   nonlinear_problem rdv_pb = orbit_pb;
   rdv_pb.target = transfer_target::rendezvous;
@@ -107,23 +141,8 @@ TEST(NonlinearTransfer, ControlFlownByAnotherIntegratorMeetsTheTerminalCondition
   for (const auto* pb : {&orbit_pb, &rdv_pb}) {
     const auto s = solve_nonlinear(*pb);
     ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
-    using state = std::array<double, 6>;
-    state x;
     const vec6 x0 = s.state(s.tau0);
-    for (int k = 0; k < 6; ++k) x[k] = x0(k);
-    auto sys = [&s](const state& y, state& dy, double t) {
-      const Eigen::Vector3d a = s.control(t);
-      const double r2 = y[0] * y[0] + y[1] * y[1] + y[2] * y[2], r3 = r2 * std::sqrt(r2);
-      for (int k = 0; k < 3; ++k) {
-        dy[k] = y[3 + k];
-        dy[3 + k] = -y[k] / r3 + a(k);
-      }
-    };
-    odeint::integrate_adaptive(
-        odeint::make_controlled(1e-12, 1e-12, odeint::runge_kutta_dopri5<state>()), sys, x,
-        s.tau0, s.tauf, 1e-3);
-    vec6 xf;
-    for (int k = 0; k < 6; ++k) xf(k) = x[k];
+    const vec6 xf = flown(s, x0);
     // The start is O on Mars' orbit at tau0 (orbit::to_state), not the solver's own state.
     EXPECT_LT((x0 - target_state(*pb, 0.0)).norm(), 10.0);  // sanity: a state of order 1
     const vec6 o = [&] {
@@ -143,14 +162,7 @@ TEST(NonlinearTransfer, ControlFlownByAnotherIntegratorMeetsTheTerminalCondition
     } else {
       EXPECT_LT((xf - target_state(*pb, 2.9)).norm(), 1e-9);
     }
-    boost::math::quadrature::gauss<double, 20> gl;
-    double j = 0.0;
-    constexpr int panels = 64;
-    const double h = (s.tauf - s.tau0) / panels;
-    for (int k = 0; k < panels; ++k)
-      j += gl.integrate([&s](double t) { return 0.5 * s.control(t).squaredNorm(); },
-                        s.tau0 + k * h, s.tau0 + (k + 1) * h);
-    EXPECT_TRUE(primer::test::near(j, s.cost, 1e-10));
+    EXPECT_TRUE(primer::test::near(quadrature_cost(s), s.cost, 1e-10));
   }
 }
 
@@ -399,6 +411,46 @@ TEST(NonlinearTransfer, CheapestOfTheExtremalsFromSeveralStarts) {
   const auto me = solve_nonlinear(mars_earth(90.0, 2.0, true, false));
   ASSERT_EQ(me.summary.status, status::optimal) << me.summary.reason;
   EXPECT_EQ(me.extremals.size(), 1u);
+}
+
+// A rendezvous the first stages meet on the wrong revolution: from the circle r = 1 to a body on
+// a = 1.2, e = 0.05, argp = 0.4 in T = 2 pi, the body 1.83 rad behind at departure. The linear
+// start and the homotopy from O both end on the 0.54-revolution extremal; the continuation of the
+// arrival point from the position-free optimum (0.84 revolutions) to the body one revolution on
+// reaches a 1.54-revolution one a third cheaper. Independent checks: its control flown by another
+// integrator meets the body (state from the elements here), its J by quadrature, and its
+// revolutions by sampling; the solve without continuation returns the costlier extremal.
+TEST(NonlinearTransfer, RendezvousOnTheCheaperRevolution) {
+  nonlinear_problem pb;
+  pb.target = transfer_target::rendezvous;
+  pb.target_orbit = {1.2, 0.05, 0.0, 0.0, 0.4};
+  pb.T = 2 * pi;
+  pb.target_phase = -pi + 2 * pi * 5 / 24;
+  const auto s = solve_nonlinear(pb);
+  ASSERT_EQ(s.summary.status, status::optimal) << s.summary.reason;
+  nonlinear_options stages_1_only;
+  stages_1_only.allow_continuation = false;
+  const auto natural = solve_nonlinear(pb, stages_1_only);
+  ASSERT_EQ(natural.summary.status, status::optimal) << natural.summary.reason;
+  const double n_t = std::pow(1.2, -1.5);
+  const vec6 body = target_state(pb, pb.target_phase + n_t * pb.T);
+  vec6 x0;  // the circle r = 1 in the reference plane at tau0 = 0 (perifocal axes = x, y)
+  x0 << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0;
+  std::printf("[ measured ] J = %.10f (%.4f revolutions) against %.10f (%.4f) without continuation\n",
+              s.cost, swept_revolutions(s), natural.cost, swept_revolutions(natural));
+  EXPECT_LT((flown(s, x0) - body).norm(), 1e-8);
+  EXPECT_LT((flown(natural, x0) - body).norm(), 1e-8);
+  EXPECT_TRUE(primer::test::near(quadrature_cost(s), s.cost, 1e-10));
+  EXPECT_LT(s.cost, 0.75 * natural.cost);
+  EXPECT_NEAR(swept_revolutions(s), swept_revolutions(natural) + 1.0, 0.05);
+  EXPECT_NEAR(swept_revolutions(s), s.revolutions, 1e-6);
+  bool continued = false;
+  for (const auto& e : s.extremals) {
+    if (e.status == status::optimal) EXPECT_GE(e.cost, s.cost * (1 - 1e-12)) << e.origin;
+    continued = continued || (e.origin == "arrival continuation" && e.status == status::optimal &&
+                              std::abs(e.cost - s.cost) <= 1e-12 * s.cost);
+  }
+  EXPECT_TRUE(continued);
 }
 
 // (d) Bad input throws input_error naming the field.

@@ -273,7 +273,8 @@ struct transition_recurrence : harmonic_expansion<N, M> {
     this->convolve(k, c, ev, od);
     const double inv = 1.0 / (k + 1);
     Eigen::Map<const mat> pk(c[k].data()), wk(c[k].data() + N * N);
-    Eigen::Map<const mat> pe(ev.data()), we(ev.data() + N * N), po(od.data()), wo(od.data() + N * N);
+    Eigen::Map<const mat> pe(ev.data()), we(ev.data() + N * N);
+    Eigen::Map<const mat> po(od.data()), wo(od.data() + N * N);
     Eigen::Map<mat> dp(out.data()), dw(out.data() + N * N);
     dp.noalias() = this->h.a0 * pk;
     dp.noalias() += this->cr * pe;
@@ -301,9 +302,10 @@ struct hamiltonian_recurrence : harmonic_expansion<N, M> {
     const double inv = 1.0 / (k + 1);
     const matrix<N> pk = c[k].template segment<N>(N);
     u[k] = this->h.b.transpose() * pk;
-    out.template head<N>() = (this->h.a0 * c[k].template head<N>() + this->cr * ev.template head<N>() +
-                              this->sr * od.template head<N>() + this->bb * pk) *
-                             inv;
+    out.template head<N>() =
+        (this->h.a0 * c[k].template head<N>() + this->cr * ev.template head<N>() +
+         this->sr * od.template head<N>() + this->bb * pk) *
+        inv;
     out.template segment<N>(N) =
         -(this->h.a0.transpose() * pk + this->cr.transpose() * ev.template segment<N>(N) +
           this->sr.transpose() * od.template segment<N>(N)) *

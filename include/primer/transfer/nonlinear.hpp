@@ -127,7 +127,9 @@ struct nonlinear_options {
   // Newton from the linear start first (off: straight to the homotopy, e.g. to cross-check).
   bool use_linear_start = true;
   // Homotopy in the boundary conditions when Newton fails from the linear start (or converges to
-  // a stationary point that is not a minimum over the arrival point).
+  // a stationary point that is not a minimum over the arrival point), and for a rendezvous the
+  // arrival continuation to the body on the revolutions the first stages did not reach
+  // (solve_nonlinear's stage 3, src/transfer/nonlinear.cpp).
   bool allow_continuation = true;
   // Also run the homotopy when the linear start converged, and keep the lower J: shooting finds
   // a local extremal, and far from the linear regime (long T, orbits far apart) the one the
@@ -231,7 +233,9 @@ elliptic_linear_solution solve_elliptic_linear(const nonlinear_problem& pb, bool
 
 // One start solve_nonlinear tried and the extremal it led to.
 struct nonlinear_extremal {
-  std::string origin;     // "linear start", "linear start k of n" (the k-th linear minimum), "homotopy"
+  // "linear start", "linear start k of n" (the k-th linear minimum), "homotopy", or (rendezvous)
+  // "arrival continuation" (from the position-free optimum to the body on another revolution)
+  std::string origin;
   solve::status status = solve::status::not_converged;  // optimal: converged and certified
   double start_cost = 0.0;  // linear starts: the linear J there
   double cost = 0.0;        // J of the extremal (when Newton converged)
