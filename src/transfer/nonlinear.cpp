@@ -792,10 +792,12 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
   // branches L either side of it, with about r* + (L - l*) / 2 pi revolutions; a branch no
   // certified extremal has reached yet (within a quarter of a revolution) is reached by
   // continuation of the arrival point along the orbit from l* to L. Branches with no positive
-  // revolutions (retrograde paths) are not modelled. No cost estimate gates the branches: the
-  // quadratic J* + kappa (L - l*)^2 / 2 (kappa = d2J/dl2 at l*) was 0.09 to 7.5 times off the J
-  // found (docs/VALIDATION.md). The linear theory's l* and revolutions screen the
-  // branches first, so the nonlinear orbit transfer is solved only when a branch is left.
+  // revolutions (retrograde paths) are not modelled. The linear theory's l* and revolutions
+  // screen the branches first, so the nonlinear orbit transfer is solved only when a branch is
+  // left; and no branch is followed when the cheapest certified J is within 4 J* (in the sweep of
+  // docs/VALIDATION.md every cheaper branch was found where the first stages' J was above 5 J*).
+  // The quadratic estimate J* + kappa (L - l*)^2 / 2 (kappa = d2J/dl2 at l*) gates nothing: it
+  // was 0.09 to 7.5 times off the J found.
   if (!orbit && opt.allow_continuation) {
     nonlinear_problem free = pb;
     free.target = transfer_target::orbit;
@@ -823,6 +825,10 @@ nonlinear_solution solve_nonlinear(const nonlinear_problem& pb, const nonlinear_
       if (fo.summary.status != solve::status::optimal)
         stages.push_back("arrival continuation not started: the orbit transfer to the body's "
                          "orbit is " + std::string(solve::to_string(fo.summary.status)));
+      else if (have() && best->cost <= 4.0 * fo.cost)
+        stages.push_back("arrival continuation not needed: J = " + format_number(best->cost) +
+                         " is within 4 times the position-free optimum J* = " +
+                         format_number(fo.cost));
       else
         for (const auto& [L, turns] : branches(l_star, fo.revolutions)) {
           normalised at = c;
