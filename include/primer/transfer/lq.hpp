@@ -678,9 +678,9 @@ lq_solution<Model::state_dim, Model::control_dim> solve_lq(const Model& model,
   sol.p_initial = core.phi.transpose() * sol.p_final;
   if (!opt.verify) return finish();
 
-  // Independent propagation of the Hamiltonian system [x; p; j]. The model is captured by value:
-  // the dense trajectory keeps this right-hand side for control(tau), state(tau) after the solve,
-  // when the caller's model (often a temporary) is gone.
+  // Independent propagation of the Hamiltonian system [x; p; j]. The trajectory outlives the
+  // caller's model (often a temporary) for control(tau), state(tau): a series trajectory holds its
+  // Taylor coefficients, an RKF7(8) one a right-hand side that captures the model by value.
   constexpr int dim = 2 * n + 1;
   matrix<dim> z0;
   z0 << pb.x0, sol.p_initial, 0.0;
