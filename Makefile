@@ -41,8 +41,12 @@ test: build
 # (.ci/run says why it is out for now).
 # Left out under the sanitizers: the three command-line tests that solve every example again
 # (the demo and the example sweeps; the first two took 221 s and 229 s under ASan in session 5); each example's
-# solver is a library test here, and the command-line paths have their own, smaller tests.
-SANITIZE_EXCLUDE := Cli\.DemoWritesTheReport|Cli\.EveryAttitudeExampleSolves|CliOrbits\.EveryTransferAndThrustExampleSolves
+# solver is a library test here, and the command-line paths have their own, smaller tests. And two
+# that passed ctest's 600 s limit under ASan at -O0 in session 10: the nonlinear departure search
+# with its 24-solve brute-force grid (4.4 s in Release; valgrind memcheck ran it clean in session
+# 8) and the command-line fuel closed loop (1.8 s in Release; its solver's closed-loop tests,
+# ClosedLoop.*, pass under the sanitizers).
+SANITIZE_EXCLUDE := Cli\.DemoWritesTheReport|Cli\.EveryAttitudeExampleSolves|CliOrbits\.EveryTransferAndThrustExampleSolves|TransferDeparture\.NonlinearScanFindsAMinimumFarFromEveryLinearMinimum|Cli\.FuelClosedLoop
 test-sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS=-O0 -DPRIMER_SANITIZE=ON -DPRIMER_BUILD_TESTS=ON $(LAUNCHER)
 	cmake --build build-asan -j$(JOBS)
