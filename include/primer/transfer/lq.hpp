@@ -93,6 +93,23 @@ struct harmonic_coefficients {
   }
 };
 
+// A linear model given by its harmonic coefficients: a(tau), b(tau) and the period 2 pi derived
+// from them, so that they agree with harmonics() by construction. A model derives from it and
+// sets m_h in its constructor.
+template <int N, int M>
+class harmonic_linear_model {
+ public:
+  static constexpr int state_dim = N;
+  static constexpr int control_dim = M;
+  [[nodiscard]] const harmonic_coefficients<N, M>& harmonics() const { return m_h; }
+  [[nodiscard]] matrix<N, N> a(double tau) const { return m_h.a(tau); }
+  [[nodiscard]] matrix<N, M> b(double) const { return m_h.b; }
+  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
+
+ protected:
+  harmonic_coefficients<N, M> m_h;
+};
+
 // A model with such coefficients (its a(tau), b(tau) must equal harmonics().a(tau), .b): Phi, W,
 // the check propagation and the transition table are integrated by Taylor series, whose
 // coefficients the harmonic form gives exactly (detail::transition_recurrence,
@@ -348,30 +365,25 @@ bool integrate_transition(const Model& model, double tau0, double tauf, const od
                           matrix<Model::state_dim, Model::state_dim>& w) {
   constexpr int n = Model::state_dim;
   constexpr int dim = 2 * n * n;
-  if constexpr (harmonic_model<Model>) {
-    transition_recurrence<n, Model::control_dim> rec(model.harmonics());
-    matrix<dim> y0 = matrix<dim>::Zero();
-    Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
-    const auto out = ode::integrate_series<series_order>(rec, tau0, y0, tauf,
-                                                         {.max_steps = opt.max_steps});
-    phi = Eigen::Map<const matrix<n, n>>(out.x.data());
-    const matrix<n, n> g = Eigen::Map<const matrix<n, n>>(out.x.data() + n * n);
-    w = 0.5 * (g + g.transpose());
-    return out.status == ode::status::completed;
-  }
-  auto rhs = [&model](double t, const matrix<dim>& y, matrix<dim>& dy) {
-    const matrix<n, n> a = model.a(t);
-    const matrix<n, Model::control_dim> b = model.b(t);
-    Eigen::Map<const matrix<n, n>> p(y.data()), g(y.data() + n * n);
-    Eigen::Map<matrix<n, n>> dp(dy.data()), dg(dy.data() + n * n);
-    dp.noalias() = a * p;
-    const matrix<n, n> ag = a * g;
-    dg = ag + ag.transpose();
-    dg.noalias() += b * b.transpose();
-  };
   matrix<dim> y0 = matrix<dim>::Zero();
   Eigen::Map<matrix<n, n>>(y0.data()).setIdentity();
-  const auto out = ode::integrate<dim>(rhs, tau0, y0, tauf, opt);
+  ode::outcome<dim> out;
+  if constexpr (harmonic_model<Model>) {
+    transition_recurrence<n, Model::control_dim> rec(model.harmonics());
+    out = ode::integrate_series<series_order>(rec, tau0, y0, tauf, {.max_steps = opt.max_steps});
+  } else {
+    auto rhs = [&model](double t, const matrix<dim>& y, matrix<dim>& dy) {
+      const matrix<n, n> a = model.a(t);
+      const matrix<n, Model::control_dim> b = model.b(t);
+      Eigen::Map<const matrix<n, n>> p(y.data()), g(y.data() + n * n);
+      Eigen::Map<matrix<n, n>> dp(dy.data()), dg(dy.data() + n * n);
+      dp.noalias() = a * p;
+      const matrix<n, n> ag = a * g;
+      dg = ag + ag.transpose();
+      dg.noalias() += b * b.transpose();
+    };
+    out = ode::integrate<dim>(rhs, tau0, y0, tauf, opt);
+  }
   phi = Eigen::Map<const matrix<n, n>>(out.x.data());
   const matrix<n, n> g = Eigen::Map<const matrix<n, n>>(out.x.data() + n * n);
   w = 0.5 * (g + g.transpose());

@@ -28,10 +28,8 @@ namespace primer::transfer {
 
 // Eq. 3.11: in-plane motion, x = (x1, x2, x3, x4), u = (u1, u2). Its coefficients are a first
 // harmonic in tau (lq.hpp's harmonic_model) and 2 pi-periodic (periodic_model).
-class rotating_frame_in_plane {
+class rotating_frame_in_plane : public harmonic_linear_model<4, 2> {
  public:
-  static constexpr int state_dim = 4;
-  static constexpr int control_dim = 2;
   // eps: eccentricity of the initial orbit.
   explicit rotating_frame_in_plane(double eps) {
     m_h.a0 << 0.0, 1.0, 0.0, 0.0,  //
@@ -49,32 +47,16 @@ class rotating_frame_in_plane {
     m_h.b(1, 0) = 1.0;
     m_h.b(3, 1) = 1.0;
   }
-  [[nodiscard]] const harmonic_coefficients<4, 2>& harmonics() const { return m_h; }
-  [[nodiscard]] matrix<4, 4> a(double tau) const { return m_h.a(tau); }
-  [[nodiscard]] matrix<4, 2> b(double) const { return m_h.b; }
-  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
-
- private:
-  harmonic_coefficients<4, 2> m_h;
 };
 
 // Eq. 3.12: out-of-plane motion, x = (x5, x6), u = u3.
-class rotating_frame_out_of_plane {
+class rotating_frame_out_of_plane : public harmonic_linear_model<2, 1> {
  public:
-  static constexpr int state_dim = 2;
-  static constexpr int control_dim = 1;
   explicit rotating_frame_out_of_plane(double eps) {
     m_h.a0 << 0.0, 1.0, -1.0, 0.0;
     m_h.a_cos(1, 0) = -3.0 * eps;
     m_h.b(1, 0) = 1.0;
   }
-  [[nodiscard]] const harmonic_coefficients<2, 1>& harmonics() const { return m_h; }
-  [[nodiscard]] matrix<2, 2> a(double tau) const { return m_h.a(tau); }
-  [[nodiscard]] matrix<2, 1> b(double) const { return m_h.b; }
-  [[nodiscard]] static double period() { return 2.0 * 3.141592653589793; }
-
- private:
-  harmonic_coefficients<2, 1> m_h;
 };
 
 // One transfer of the seed's chapter 3 in its own parameters.
